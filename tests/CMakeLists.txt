@@ -1,0 +1,26 @@
+include(GoogleTest)
+# One executable per library directory; one <source>_test.cc per library source.
+# Tests whose name contains "Slow" are labelled slow (run with ctest -L slow).
+function(propsense_add_test_dir name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PROPSENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PROPSENSE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  propsense_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+propsense_add_test_dir(train_tests train propsense::train nlohmann_json::nlohmann_json)
+# Built against the EIGEN_RUNTIME_NO_MALLOC variant of libtrain (allocation-free hot paths).
+propsense_add_test_dir(train_nomalloc_tests train_nomalloc propsense_train_nomalloc)
+propsense_add_test_dir(plant_tests plant propsense::plant nlohmann_json::nlohmann_json)
+propsense_add_test_dir(apps_tests apps propsense::plant nlohmann_json::nlohmann_json)
+if(TARGET apps_tests)
+  add_dependencies(apps_tests propsense)
+  target_compile_definitions(apps_tests PRIVATE PROPSENSE_CLI="$<TARGET_FILE:propsense>")
+endif()

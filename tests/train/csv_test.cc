@@ -1,0 +1,197 @@
+#include "propsense/train/csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "propsense/train/atomic_file.h"
+#include "propsense/train/error.h"
+
+namespace propsense::train {
+namespace {
+
+// Runs ParseCsv and returns the InputError message ("" if it parsed).
+std::string ParseError(const std::string& text, const CsvReadOptions& options = {}) {
+  try {
+    ParseCsv(text, "trial.csv", options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Csv, ReadsHeaderCommentsAndNumbers) {
+  const Table t = ParseCsv("# towing tank\nship_speed_mps,hull_resistance_n\n1.5,2e3\n-2,+3.25\n",
+                           "t.csv");
+  ASSERT_EQ(t.num_rows(), 2);
+  EXPECT_EQ(t.column_names(), (std::vector<std::string>{"ship_speed_mps", "hull_resistance_n"}));
+  EXPECT_DOUBLE_EQ(t.Column("ship_speed_mps")(1), -2.0);
+  EXPECT_DOUBLE_EQ(t.Column("hull_resistance_n")(0), 2000.0);
+  EXPECT_DOUBLE_EQ(t.Column("hull_resistance_n")(1), 3.25);
+  ASSERT_EQ(t.comments().size(), 1u);
+  EXPECT_EQ(t.comments()[0], " towing tank");
+  EXPECT_EQ(t.source_lines(), (std::vector<std::size_t>{3, 4}));
+}
+
+TEST(Csv, AcceptsCrlfLineEndsAndByteOrderMark) {
+  const Table t = ParseCsv("\xEF\xBB\xBF" "a,b\r\n1,2\r\n3,4\r\n", "bom.csv");
+  ASSERT_EQ(t.num_rows(), 2);
+  EXPECT_EQ(t.column_names()[0], "a");
+  EXPECT_DOUBLE_EQ(t.Column("b")(1), 4.0);
+}
+
+TEST(Csv, KeepsSplitColumnAsText) {
+  const Table t = ParseCsv("x,split,y\n1,train,2\n3,test,4\n", "s.csv");
+  EXPECT_TRUE(t.IsTextColumn("split"));
+  EXPECT_EQ(t.TextColumn("split")[1], "test");
+  EXPECT_DOUBLE_EQ(t.Column("y")(1), 4.0);
+  EXPECT_EQ(FormatCsv(t), "x,split,y\n1,train,2\n3,test,4\n");
+}
+
+TEST(Csv, RejectsEmptyFile) {
+  EXPECT_NE(ParseError("").find("trial.csv: empty file"), std::string::npos);
+  EXPECT_NE(ParseError("  \n\n").find("empty file"), std::string::npos);
+}
+
+TEST(Csv, RejectsFileWithOnlyComments) {
+  EXPECT_NE(ParseError("# nothing\n").find("no header row"), std::string::npos);
+}
+
+TEST(Csv, RejectsNumericHeader) {
+  const std::string e = ParseError("1.0,2.0\n3,4\n");
+  EXPECT_NE(e.find("trial.csv:1: header column 1 is the number"), std::string::npos) << e;
+}
+
+TEST(Csv, RejectsDuplicateColumn) {
+  const std::string e = ParseError("a,b,a\n1,2,3\n");
+  EXPECT_NE(e.find("duplicate column 'a' (columns 1 and 3)"), std::string::npos) << e;
+}
+
+TEST(Csv, RejectsEmptyColumnName) {
+  EXPECT_NE(ParseError("a,,c\n1,2,3\n").find("header column 2 is empty"), std::string::npos);
+}
+
+TEST(Csv, RejectsMissingRequiredColumn) {
+  CsvReadOptions options;
+  options.required_columns = {"shaft_speed_rps"};
+  const std::string e = ParseError("a,b\n1,2\n", options);
+  EXPECT_NE(e.find("missing column 'shaft_speed_rps'"), std::string::npos) << e;
+}
+
+TEST(Csv, RejectsRaggedRowNamingLine) {
+  const std::string e = ParseError("a,b\n1,2\n# note\n3\n");
+  EXPECT_NE(e.find("trial.csv:4: row has 1 fields, expected 2"), std::string::npos) << e;
+}
+
+TEST(Csv, RejectsNonNumericFieldNamingLineAndColumn) {
+  const std::string e = ParseError("a,b\n1,2\n3,4.5x\n");
+  EXPECT_NE(e.find("trial.csv:3: column 'b' (2): '4.5x' is not a number"), std::string::npos) << e;
+  EXPECT_NE(ParseError("a,b\n1,\n").find("column 'b' (2): '' is not a number"), std::string::npos);
+  EXPECT_NE(ParseError("a\n1,5\n").find("row has 2 fields"), std::string::npos);
+  EXPECT_NE(ParseError("a\n+-1\n").find("is not a number"), std::string::npos);
+}
+
+TEST(Csv, RejectsNonFiniteUnlessAllowed) {
+  EXPECT_NE(ParseError("a\nnan\n").find("column 'a' (1): 'nan' is not finite"), std::string::npos);
+  EXPECT_NE(ParseError("a\n-inf\n").find("not finite"), std::string::npos);
+  CsvReadOptions options;
+  options.allow_non_finite = true;
+  const Table t = ParseCsv("a\nnan\ninf\n", "t.csv", options);
+  EXPECT_TRUE(std::isnan(t.Column("a")(0)));
+  EXPECT_TRUE(std::isinf(t.Column("a")(1)));
+}
+
+TEST(Csv, RejectsOverlongLine) {
+  CsvReadOptions options;
+  options.max_line_length = 16;
+  const std::string e = ParseError("a\n" + std::string(40, '1') + "\n", options);
+  EXPECT_NE(e.find("trial.csv:2: line of 40 bytes exceeds the limit of 16"), std::string::npos) << e;
+}
+
+TEST(Csv, RejectsUnterminatedQuote) {
+  EXPECT_NE(ParseError("\"a,b\n1\n").find("unterminated quote"), std::string::npos);
+}
+
+TEST(Csv, ParsesQuotedHeaderFields) {
+  const Table t = ParseCsv("\"x, m\",\"say \"\"hi\"\"\"\n1,2\n", "q.csv");
+  EXPECT_EQ(t.column_names()[0], "x, m");
+  EXPECT_EQ(t.column_names()[1], "say \"hi\"");
+  EXPECT_EQ(FormatCsv(t), "\"x, m\",\"say \"\"hi\"\"\"\n1,2\n");
+}
+
+TEST(Csv, ParsingIgnoresTheGlobalLocale) {
+  // A comma-decimal locale must not change how "1.5" reads (from_chars is locale-free).
+  const char* previous = std::setlocale(LC_NUMERIC, nullptr);
+  const std::string saved = previous ? previous : "C";
+  std::setlocale(LC_NUMERIC, "de_DE.UTF-8");
+  const Table t = ParseCsv("a\n1.5\n", "t.csv");
+  std::setlocale(LC_NUMERIC, saved.c_str());
+  EXPECT_DOUBLE_EQ(t.Column("a")(0), 1.5);
+}
+
+TEST(Csv, RoundTripIsBitExact) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::MatrixXd values(200, 3);
+  for (Eigen::Index r = 0; r < values.rows(); ++r) {
+    values(r, 0) = uniform(rng) * std::pow(10.0, static_cast<double>(r % 40) - 20.0);
+    values(r, 1) = std::nextafter(1.0, 2.0) + static_cast<double>(r);
+    values(r, 2) = r == 0 ? std::numeric_limits<double>::denorm_min()
+                          : (r == 1 ? std::numeric_limits<double>::max() : -0.1 * r);
+  }
+  const Table original({"a", "b", "c"}, values);
+  const Table back = ParseCsv(FormatCsv(original), "round.csv");
+  ASSERT_EQ(back.num_rows(), original.num_rows());
+  for (Eigen::Index c = 0; c < 3; ++c) {
+    for (Eigen::Index r = 0; r < values.rows(); ++r) {
+      EXPECT_EQ(back.numeric()(r, c), values(r, c)) << "row " << r << " col " << c;
+    }
+  }
+}
+
+TEST(Csv, FormatDoubleIsShortestRoundTrip) {
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(1e300), "1e+300");
+  EXPECT_EQ(FormatDouble(-2.5), "-2.5");
+  double v = 0;
+  ASSERT_TRUE(ParseDouble(FormatDouble(1.0 / 3.0), &v));
+  EXPECT_EQ(v, 1.0 / 3.0);
+}
+
+TEST(Csv, WriteIsAtomicAndLeavesNoTemporary) {
+  const auto dir = std::filesystem::temp_directory_path() / "propsense_csv_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "out.csv").string();
+  WriteCsv(path, Table({"a"}, Eigen::MatrixXd::Constant(2, 1, 7.0)));
+  const Table back = ReadCsv(path);
+  EXPECT_DOUBLE_EQ(back.Column("a")(1), 7.0);
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Csv, WriteToMissingFolderFailsWithoutPartialFile) {
+  EXPECT_THROW(WriteCsv("/nonexistent-propsense-dir/x.csv", Table({"a"}, Eigen::MatrixXd::Zero(1, 1))),
+               RunError);
+}
+
+TEST(Csv, ReadOfMissingFileNamesThePath) {
+  try {
+    ReadCsv("/nonexistent-propsense.csv");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-propsense.csv"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace propsense::train
