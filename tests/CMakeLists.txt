@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One executable per library directory; one <source>_test.cc per library source.
-# Tests whose name contains "Slow" are labelled slow (run with ctest -L slow).
+# Tests whose name contains "Slow" are skipped in the sanitizer run (ctest -E Slow).
 function(propsense_add_test_dir name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   if(NOT sources)
