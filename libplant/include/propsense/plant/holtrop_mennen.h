@@ -25,11 +25,17 @@ enum class SingleScrewFactors { k1984, kOlder };
 const char* ToString(SingleScrewFactors set);
 bool FromString(std::string_view text, SingleScrewFactors* set);
 
+// Defaults: the "1982/84" combination of domain.md 5.3 (1982 form factor, 1984 m4 wave form),
+// which reproduces that table.
 struct HoltropMennenOptions {
-  HoltropMennenForm form_factor = HoltropMennenForm::k1984;  // 1+k1: HM 1982 or H 1984 form
+  HoltropMennenForm form_factor = HoltropMennenForm::k1982;  // 1+k1: HM 1982 or H 1984 form
   HoltropMennenForm wave_low_speed = HoltropMennenForm::k1984;  // m2 (1982) or m4 (1984)
   SingleScrewFactors single_screw_factors = SingleScrewFactors::k1984;
   double gravity_mps2 = 9.81;  // g as used in HM 1982
+  // R_A = 1/2 rho V^2 S C_A is documented with the bare-hull S. The published HM 1982 example's
+  // R_A (221.98 kN) is reproduced only with S + S_APP (see holtrop_mennen_test.cc); true
+  // selects that reading.
+  bool correlation_area_includes_appendages = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -145,7 +151,7 @@ std::vector<ValidityIssue> CheckHoltropMennenValidity(const HullParticulars& hul
 struct HoltropMennenTableOptions {
   double max_speed_mps = 0.0;      // required: tabulated speed range [0, max_speed_mps]
   double speed_step_mps = 0.1;     // node spacing in speed
-  int displacement_nodes = 9;      // nodes between min and max displacement (>= 2 if range > 0)
+  int displacement_nodes = 33;     // nodes between min and max displacement (>= 2)
   HoltropMennenOptions method;
   bool IsValid(std::string* error) const;
 };
@@ -173,8 +179,9 @@ class SpeedDisplacementTable {
 
 // R_T of HM tabulated at construction over speed and displacement (SpeedDisplacementTable of
 // R/u^2, which is nearly constant; below the first nonzero speed node R/u^2 is held).
-// Accuracy (tested against direct evaluation, default options): relative error below 0.1 %
-// for u >= 1 m/s at any displacement between the conditions.
+// Accuracy (tested against direct evaluation, default options, ferry of domain.md 5.3):
+// relative error below 0.05 % for u >= 1 m/s at any displacement between the conditions
+// (measured 0.013 %; 0.008 % at a node displacement). With 9 displacement nodes it is 0.2 %.
 // Negative speed: R(-u) = -R(u) (astern resistance of the same hull, an approximation).
 // Throws InputError for |u| > max_speed_mps or a displacement outside the conditions.
 class HoltropMennenResistance final : public ResistanceModel {
