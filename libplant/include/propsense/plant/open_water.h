@@ -32,7 +32,7 @@ class PropellerModel {
 // ---- Wageningen B-series --------------------------------------------------------------------
 
 // Range of the regression (Oosterveld & van Oossanen 1975): P/D 0.5-1.4, A_E/A_0 0.30-1.05,
-// Z 2-7 (Bernitsas, Ray & Kinley 1981, Table 1).
+// Z 2-7 (the ranges of the series covered by the regression, Oosterveld & van Oossanen 1975).
 inline constexpr double kBSeriesMinPitchRatio = 0.5;
 inline constexpr double kBSeriesMaxPitchRatio = 1.4;
 inline constexpr double kBSeriesMinAreaRatio = 0.30;
@@ -175,14 +175,17 @@ class BilinearPropeller final : public PropellerModel {
 struct OpenWaterLineFit {
   double pitch_ratio = 0.0;
   double kt0 = 0.0, kt1 = 0.0, kq0 = 0.0, kq1 = 0.0;
-  double max_advance_ratio = 0.0;  // end of the fit range (K_T = end_kt)
+  double max_advance_ratio = 0.0;  // end of the fit range (K_T = end_kt, rounded up)
   double max_kt_error = 0.0, max_kq_error = 0.0;  // largest |residual| over the samples
 };
 
+// The defaults reproduce the table of domain.md section 1 to all printed digits: the fit range
+// ends at the first J of a 0.01 grid where K_T <= 0.05, sampled at 41 uniform points.
 struct BilinearFitOptions {
   std::vector<double> pitch_ratios;  // pitches of the line fits (at least polynomial_degree + 1)
   double end_kt = 0.05;              // fit range J = 0 .. J(K_T = end_kt) (domain.md section 1)
-  int samples_per_line = 201;        // uniform J samples of each least-squares line
+  double range_step = 0.01;          // J(K_T = end_kt) rounded up to a multiple (0 = exact root)
+  int samples_per_line = 41;         // uniform J samples of each least-squares line
   int polynomial_degree = 3;         // degree of the P/D polynomials
   bool IsValid(std::string* error) const;
 };
@@ -195,7 +198,8 @@ struct BilinearFitReport {
   double max_kt0_error = 0.0, max_kt1_error = 0.0, max_kq0_error = 0.0, max_kq1_error = 0.0;
 };
 
-// Least-squares line in J over [0, J(K_T = end_kt)] at one pitch.
+// Least-squares line in J over [0, J(K_T = end_kt)] at one pitch. Throws InputError if the
+// options are invalid or K_T never falls to end_kt for J in [0, 3].
 OpenWaterLineFit FitOpenWaterLine(const BSeriesOpenWater& open_water, double pitch_ratio,
                                   const BilinearFitOptions& options);
 // Lines per pitch, then least-squares polynomials in P/D (Eigen QR); T_nn = rho D^4 K_T0,
