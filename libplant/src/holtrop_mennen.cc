@@ -6,6 +6,7 @@
 #include <sstream>
 #include <utility>
 
+#include "propsense/plant/units.h"
 #include "propsense/train/error.h"
 
 // Sources (see the header): HM 1982 = Holtrop & Mennen, Int. Shipbuilding Progress 29 (1982);
@@ -285,6 +286,18 @@ bool HoltropMennenInput::IsValid(std::string* error) const {
   if (pitch_ratio && !NonNegative(*pitch_ratio)) {
     return Fail(error, "pitch_ratio must be >= 0 when given, got " + Num(*pitch_ratio));
   }
+  if (bow_thruster_diameter_m.has_value() != bow_thruster_opening_coefficient.has_value()) {
+    return Fail(error, "bow_thruster_diameter_m and bow_thruster_opening_coefficient must be "
+                       "given together");
+  }
+  if (bow_thruster_diameter_m && !Positive(*bow_thruster_diameter_m)) {
+    return Fail(error, "bow_thruster_diameter_m must be > 0 when given, got " +
+                           Num(*bow_thruster_diameter_m));
+  }
+  if (bow_thruster_opening_coefficient && !Positive(*bow_thruster_opening_coefficient)) {
+    return Fail(error, "bow_thruster_opening_coefficient must be > 0 when given, got " +
+                           Num(*bow_thruster_opening_coefficient));
+  }
   return true;
 }
 
@@ -367,6 +380,12 @@ HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double
   // R_APP = 1/2 rho V^2 S_APP (1+k2)_eq C_F  (HM 1982)
   r.appendage_n = dynamic_pressure * input.appendage_area_m2 * input.appendage_form_factor *
                   r.frictional_coefficient;
+  if (input.bow_thruster_diameter_m) {
+    const double d_bt = *input.bow_thruster_diameter_m;
+    // R_BTO = rho V^2 pi d^2 C_BTO, added to R_APP  (HM 1982)
+    r.bow_thruster_n = rho * V * V * kPi * d_bt * d_bt * *input.bow_thruster_opening_coefficient;
+    r.appendage_n += r.bow_thruster_n;
+  }
   r.wave_n = WaveOverWeight(h, fn, options.wave_low_speed) * h.volume * rho * g;
 
   if (input.bulb_area_m2 > 0.0) {

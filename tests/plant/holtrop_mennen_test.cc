@@ -205,6 +205,21 @@ TEST(HoltropMennen, RoughnessAboveOneHundredFiftyMicronsRaisesTheCorrelationAllo
                    0.0004);
 }
 
+TEST(HoltropMennen, BowThrusterOpeningAddsRhoVSquaredPiDSquaredCbto) {
+  HoltropMennenInput in = WorkedExample();
+  const double base = ComputeHoltropMennen(in, ExampleSpeed(), Options1982()).appendage_n;
+  in.bow_thruster_diameter_m = 2.5;
+  in.bow_thruster_opening_coefficient = 0.003;
+  const HoltropMennenResult r = ComputeHoltropMennen(in, ExampleSpeed(), Options1982());
+  const double v = ExampleSpeed();
+  EXPECT_NEAR(r.bow_thruster_n, 1025.0 * v * v * kPi * 2.5 * 2.5 * 0.003, 1e-9);
+  EXPECT_NEAR(r.appendage_n, base + r.bow_thruster_n, 1e-9);
+  in.bow_thruster_opening_coefficient.reset();
+  std::string error;
+  EXPECT_FALSE(in.IsValid(&error));
+  EXPECT_NE(error.find("bow_thruster"), std::string::npos);
+}
+
 TEST(HoltropMennen, InvalidInputNamesTheField) {
   HoltropMennenInput in = WorkedExample();
   in.kinematic_viscosity_m2ps = 0.0;

@@ -66,6 +66,8 @@ struct HoltropMennenInput {
   std::optional<double> hull_roughness_m;         // k_s; adds the FreeShip term above 150 um
   std::optional<double> expanded_area_ratio;      // A_E/A_0, for single-screw eta_R
   std::optional<double> pitch_ratio;              // P/D, for twin-screw eta_R
+  std::optional<double> bow_thruster_diameter_m;  // d of a bow-thruster tunnel opening
+  std::optional<double> bow_thruster_opening_coefficient;  // C_BTO (0.003-0.012), with d
   bool IsValid(std::string* error) const;
 };
 
@@ -85,7 +87,8 @@ struct HoltropMennenResult {
   double form_factor_1k1 = 0.0;         // 1+k1
   double correlation_allowance = 0.0;   // C_A (including any roughness term)
   double frictional_n = 0.0;            // R_F (without 1+k1)
-  double appendage_n = 0.0;             // R_APP
+  double appendage_n = 0.0;             // R_APP (including bow_thruster_n)
+  double bow_thruster_n = 0.0;          // R_BTO of a bow-thruster opening (0 without one)
   double wave_n = 0.0;                  // R_W
   double bulb_n = 0.0;                  // R_B
   double transom_n = 0.0;               // R_TR
