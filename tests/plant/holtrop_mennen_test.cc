@@ -278,6 +278,8 @@ TEST(HoltropMennen, FerryTableOfDomainReferenceIsReproducedToThePrintedDigits) {
   const double full_kn[] = {32.5, 118.2, 251.0, 339.6, 452.1, 598.7, 791.8};
   const double ballast_kn[] = {31.3, 115.1, 241.0, 321.8, 419.6, 540.3, 689.3};
   const double fn[] = {0.048, 0.095, 0.143, 0.167, 0.190, 0.214, 0.238};
+  const double full_mw[] = {0.07, 0.47, 1.51, 2.38, 3.62, 5.39, 7.92};
+  const double ballast_mw[] = {0.06, 0.46, 1.45, 2.25, 3.36, 4.86, 6.89};
   const HoltropMennenInput full = MakeHoltropMennenInput(hull, hull.conditions[1]);
   const HoltropMennenInput ballast = MakeHoltropMennenInput(hull, hull.conditions[0]);
   for (int i = 0; i < 7; ++i) {
@@ -286,6 +288,8 @@ TEST(HoltropMennen, FerryTableOfDomainReferenceIsReproducedToThePrintedDigits) {
     EXPECT_NEAR(rf.total_n / 1e3, full_kn[i], 0.05) << speeds[i] << " m/s full";
     EXPECT_NEAR(rb.total_n / 1e3, ballast_kn[i], 0.05) << speeds[i] << " m/s ballast";
     EXPECT_NEAR(rf.froude_number, fn[i], 0.0005);
+    EXPECT_NEAR(rf.total_n * speeds[i] / 1e6, full_mw[i], 0.005) << speeds[i];  // P_E = R_T U
+    EXPECT_NEAR(rb.total_n * speeds[i] / 1e6, ballast_mw[i], 0.005) << speeds[i];
   }
   const HoltropMennenResult rf = ComputeHoltropMennen(full, 8.0, options);
   const HoltropMennenResult rb = ComputeHoltropMennen(ballast, 8.0, options);

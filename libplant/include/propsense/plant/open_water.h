@@ -96,6 +96,9 @@ struct OpenWaterPoint {
 //   torque at zero pitch is the profile-drag floor, scaled with the squared relative speed at
 //   0.7R (J^2 + (0.7 pi)^2) from the zero-lift point J_0 of the P/D = 0.5 curve:
 //     K_Q(J, 0) = K_Q(J_0, 0.5) * (J^2 + (0.7 pi)^2) / (J_0^2 + (0.7 pi)^2)  (> 0).
+//   The torque of the (negative) zero-pitch lift, about K_T J / (2 pi) = O(J^2), is neglected,
+//   so K_Q(J, 0) stays positive; for B4-70 it would be below 10 % of the drag floor for
+//   J < 0.1 (low-pitch manoeuvring). Every point of the extension is flagged kPitchBelowPolynomial.
 class BSeriesOpenWater {
  public:
   explicit BSeriesOpenWater(const BSeriesGeometry& geometry);  // throws InputError if invalid
