@@ -5,7 +5,17 @@
 #include <string>
 #include <string_view>
 
+#include "propsense/train/bayesian_regularization.h"
+#include "propsense/train/bfgs.h"
+#include "propsense/train/conjugate_gradient.h"
+#include "propsense/train/gradient_descent.h"
+#include "propsense/train/lbfgs.h"
+#include "propsense/train/levenberg_marquardt.h"
+#include "propsense/train/line_search.h"
 #include "propsense/train/objective.h"
+#include "propsense/train/one_step_secant.h"
+#include "propsense/train/rprop.h"
+#include "propsense/train/scaled_conjugate_gradient.h"
 #include "propsense/train/training.h"
 
 namespace propsense::train {
@@ -33,72 +43,13 @@ std::string_view MatlabName(Algorithm algorithm);
 // Accepts the short names and the MATLAB names; nullopt when unknown.
 std::optional<Algorithm> AlgorithmFromString(std::string_view name);
 bool NeedsLeastSquares(Algorithm algorithm);  // LM and BR
-
-enum class LineSearchType {
-  kCharalambous,   // srchcha: cubic interpolation + sectioning (CG default)
-  kBacktracking,   // srchbac: Dennis & Schnabel (BFGS / OSS default)
-  kGoldenSection,  // srchgol
-  kBrent,          // srchbre
-};
-std::string_view ToString(LineSearchType type);
-std::optional<LineSearchType> LineSearchTypeFromString(std::string_view name);
-
-struct LineSearchOptions {  // training-reference §2b
-  double scale_tolerance = 20.0;  // scal_tol: tolerance = delta / scal_tol
-  double alpha = 0.001;           // sufficient decrease
-  double beta = 0.1;              // sufficiently large step
-  double delta = 0.01;            // initial step of interval location
-  double gamma = 0.1;             // srchcha: guard against tiny reductions
-  double low_limit = 0.1;         // srchbac
-  double up_limit = 0.5;          // srchbac
-  double max_step = 100.0;        // srchbac
-  double min_step = 1.0e-6;       // srchbac
-  double bmax = 26.0;             // srchbre, srchgol
-  bool IsValid(std::string* error) const;
-};
-
-struct GradientDescentOptions {
-  double learning_rate = 0.01;    // lr
-  double momentum = 0.9;          // mc (gdm, gdx)
-  double lr_increase = 1.05;      // lr_inc (gda, gdx)
-  double lr_decrease = 0.7;       // lr_dec (gda, gdx)
-  double max_perf_increase = 1.04;  // max_perf_inc (gda, gdx)
-  bool IsValid(std::string* error) const;
-};
-
-struct RpropOptions {             // trainrp defaults
-  double delta_increase = 1.2;    // delt_inc (eta+)
-  double delta_decrease = 0.5;    // delt_dec (eta-)
-  double delta_initial = 0.07;    // delta0
-  double delta_max = 50.0;        // deltamax
-  double delta_min = 0.0;
-  // Prechelt (Proben1 1994): Delta0 drawn uniformly per weight in [low, high] when > 0.
-  double delta_initial_random_low = 0.0;
-  double delta_initial_random_high = 0.0;
-  unsigned seed = 1;              // for the random Delta0 draw
-  static RpropOptions Proben1Linear();  // eta+ 1.2, Delta0 in [0.005, 0.02], max 50, min 0
-  static RpropOptions Proben1Mlp();     // eta+ 1.1, Delta0 in [0.05, 0.2], max 50, min 0
-  bool IsValid(std::string* error) const;
-};
-
-struct ScaledConjugateGradientOptions {  // trainscg, Møller 1993
-  double sigma = 5.0e-5;
-  double lambda = 5.0e-7;
-  bool IsValid(std::string* error) const;
-};
-
-struct LevenbergMarquardtOptions {  // trainlm (trainbr uses mu = 0.005)
-  double mu = 0.001;
-  double mu_decrease = 0.1;
-  double mu_increase = 10.0;
-  double mu_max = 1.0e10;
-  bool IsValid(std::string* error) const;
-};
-
-struct LbfgsOptions {
-  int history = 10;               // NLopt vector storage
-  bool IsValid(std::string* error) const;
-};
+// Defaults used when StoppingCriteria leaves min_gradient / max_fail unset (training-reference
+// §2a; 1e-6 for L-BFGS, as trainbfg).
+double DefaultMinGradient(Algorithm algorithm);
+int DefaultMaxFail(Algorithm algorithm);  // 6, or 0 for trainbr
+// Line search used when MinimizerOptions::line_search is unset: srchcha for the CG family,
+// srchbac for BFGS and OSS; nullopt for algorithms without a line search.
+std::optional<LineSearchType> DefaultLineSearch(Algorithm algorithm);
 
 struct MinimizerOptions {
   Algorithm algorithm = Algorithm::kScaledConjugateGradient;
@@ -109,7 +60,9 @@ struct MinimizerOptions {
   GradientDescentOptions gradient_descent;
   RpropOptions rprop;
   ScaledConjugateGradientOptions scg;
-  // Unset mu: 0.001 for trainlm, 0.005 for trainbr.
+  // trainlm uses levenberg_marquardt as is; trainbr uses its mu_decrease/mu_increase/mu_max.
+  // initial_mu, when set, overrides the first mu of both; unset, trainlm starts from
+  // levenberg_marquardt.mu (0.001) and trainbr from 0.005.
   LevenbergMarquardtOptions levenberg_marquardt;
   std::optional<double> initial_mu;
   LbfgsOptions lbfgs;

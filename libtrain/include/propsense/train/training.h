@@ -52,6 +52,10 @@ struct EpochRecord {
   double step = std::numeric_limits<double>::quiet_NaN();    // step length / learning rate
   double mu = std::numeric_limits<double>::quiet_NaN();      // LM/BR damping
   double lambda = std::numeric_limits<double>::quiet_NaN();  // SCG scale
+  // trainbr: effective number of parameters gamma (MATLAB tr.gamk) and sum of squared
+  // weights (tr.ssX); NaN for other trainers.
+  double effective_parameters = std::numeric_limits<double>::quiet_NaN();
+  double sum_squared_weights = std::numeric_limits<double>::quiet_NaN();
   int validation_failures = 0;
 };
 
@@ -77,6 +81,9 @@ struct TrainingSummary {
   double test_cost_at_best = std::numeric_limits<double>::quiet_NaN();
   int num_cost_evaluations = 0;
   int num_gradient_evaluations = 0;
+  // trainbr: gamma (effective number of parameters) and ssX at the returned x; NaN otherwise.
+  double effective_parameters = std::numeric_limits<double>::quiet_NaN();
+  double sum_squared_weights = std::numeric_limits<double>::quiet_NaN();
   std::vector<EpochRecord> record;  // record[0] is the initial point
   bool usable() const { return IsUsable(stop_reason); }
   std::string BriefReport() const;

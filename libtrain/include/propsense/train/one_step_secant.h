@@ -1,0 +1,20 @@
+#pragma once
+// One-step secant, Battiti (1992) Neural Computation 4:141-166, as MATLAB trainoss: the BFGS
+// direction from an identity matrix updated once with the last step (O(n) memory).
+#include "propsense/train/line_search.h"
+#include "propsense/train/objective.h"
+#include "propsense/train/training.h"
+
+namespace propsense::train {
+
+inline constexpr double kOneStepSecantMinGradient = 1e-10;
+
+// Each epoch: one line search (first trial step 1) along d = -g + A s + B y (Battiti 1992
+// eq. 16, s = last step, y = change of gradient); restart to -g every n epochs or when d is not
+// a descent direction. A zero step stops the run with kMinStep.
+TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType line_search,
+                                      const LineSearchOptions& line_search_options,
+                                      const StoppingCriteria& stopping, Vector* x,
+                                      const TrainingHooks& hooks = {});
+
+}  // namespace propsense::train

@@ -1,0 +1,128 @@
+#include "propsense/train/bayesian_regularization.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "internal/damped_solve.h"
+#include "internal/evaluate.h"
+#include "internal/option_check.h"
+#include "propsense/train/epoch_monitor.h"
+
+namespace propsense::train {
+
+bool BayesianRegularizationOptions::IsValid(std::string* error) const {
+  using internal::Require;
+  return Require(mu > 0.0 && std::isfinite(mu), "bayesian_regularization.mu", "must be > 0",
+                 mu, error) &&
+         Require(mu_decrease > 0.0 && mu_decrease < 1.0, "bayesian_regularization.mu_decrease",
+                 "must be in (0, 1)", mu_decrease, error) &&
+         Require(mu_increase > 1.0 && std::isfinite(mu_increase),
+                 "bayesian_regularization.mu_increase", "must be > 1", mu_increase, error) &&
+         Require(mu_max > mu, "bayesian_regularization.mu_max",
+                 "must be > bayesian_regularization.mu", mu_max, error);
+}
+
+TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
+                                               const BayesianRegularizationOptions& options,
+                                               const StoppingCriteria& stopping, Vector* x,
+                                               const TrainingHooks& hooks) {
+  constexpr std::string_view kName = "trainbr";
+  std::string error;
+  if (!options.IsValid(&error) || !stopping.IsValid(&error)) {
+    return EpochMonitor::Invalid(kName, error);
+  }
+  const Eigen::Index m = f.num_residuals();
+  const Eigen::Index n = x->size();
+  if (m <= 0) return EpochMonitor::Invalid(kName, "f.num_residuals() must be > 0");
+  EpochMonitor monitor(kName, stopping, kBayesianRegularizationMinGradient, 0, hooks);
+  const double num_errors = static_cast<double>(m);
+  const double num_parameters = static_cast<double>(n);
+  internal::DampedSolver solver(n);
+  Vector jt_r(n), rhs(n), step(n), x_trial(n);
+  Matrix jt_j(n, n);
+  double sse = 0.0;  // E_D
+  const auto normal_equations = [&](const Vector& at) {
+    monitor.CountGradientEvaluations();
+    return f.EvaluateNormalEquations(at, &sse, &jt_r, &jt_j) && std::isfinite(sse) &&
+           jt_r.allFinite() && jt_j.allFinite();
+  };
+  double ssw = x->squaredNorm();  // E_W
+  double gamma = num_parameters;  // MATLAB trainbr starts from gamma = N
+  double alpha = 0.0, beta = 0.0;
+  // Foresee & Hagan (1997) eq. 13: alpha = gamma / (2 E_W), beta = (m - gamma) / (2 E_D).
+  const auto update_hyperparameters = [&] {
+    alpha = ssw == 0.0 ? 1.0 : gamma / (2.0 * ssw);
+    beta = sse == 0.0 ? 1.0 : (num_errors - gamma) / (2.0 * sse);
+    if (!(beta > 0.0)) beta = 1.0;
+    if (!(alpha > 0.0)) alpha = 1.0;
+  };
+  // |grad| of the regularised mean cost (E_D + (alpha / beta) E_W) / m.
+  const auto gradient_norm = [&] {
+    rhs = jt_r + (alpha / beta) * *x;
+    return 2.0 * rhs.norm() / num_errors;
+  };
+  double mu = options.mu;
+  EpochValues values;
+  values.mu = mu;
+  bool running;
+  if (!normal_equations(*x)) {
+    monitor.Start(*x, std::numeric_limits<double>::quiet_NaN(), 0.0, values);
+    running = false;
+  } else {
+    update_hyperparameters();
+    values.effective_parameters = gamma;
+    values.sum_squared_weights = ssw;
+    running = monitor.Start(*x, sse / num_errors, gradient_norm(), values);
+  }
+  double objective = beta * sse + alpha * ssw;  // F = beta E_D + alpha E_W
+  while (running) {
+    bool accepted = false;
+    double trial_ssw = 0.0, trial_objective = 0.0;
+    rhs = beta * jt_r + alpha * *x;  // grad F / 2
+    while (mu <= options.mu_max) {
+      // (beta J^T J + (mu + alpha) I) dx = -(beta J^T r + alpha x)   (Foresee & Hagan 1997)
+      if (solver.Solve(jt_j, beta, mu + alpha, rhs, &step)) {
+        x_trial.noalias() = *x + step;
+        double trial_cost = 0.0;
+        if (internal::EvaluateCost(f, x_trial, monitor, &trial_cost)) {
+          trial_ssw = x_trial.squaredNorm();
+          trial_objective = beta * trial_cost * num_errors + alpha * trial_ssw;
+          if (trial_objective < objective) {
+            accepted = true;
+            mu = std::max(mu * options.mu_decrease, kLevenbergMarquardtMuFloor);
+            break;
+          }
+        }
+      }
+      mu *= options.mu_increase;
+      if (monitor.stopped() || monitor.TimeExceeded()) break;
+    }
+    if (!accepted) {
+      if (!monitor.stopped()) monitor.Stop(StopReason::kMuMax);
+      break;
+    }
+    // gamma = N - alpha tr((beta J^T J + alpha I)^{-1}) with J^T J from the start of the epoch
+    // (MacKay 1992 eq. 4.9 with the Gauss–Newton Hessian; Foresee & Hagan 1997 eq. 11).
+    const double trace = solver.TraceOfDampedInverse(jt_j, beta, alpha);
+    if (std::isfinite(trace)) {
+      gamma = std::clamp(num_parameters - alpha * trace, 0.0, num_parameters);
+    }
+    x->swap(x_trial);
+    if (!normal_equations(*x)) {
+      monitor.Stop(StopReason::kNonFiniteCost,
+                   "Jacobian not finite after a trainbr step; returning the last good iterate.");
+      break;
+    }
+    ssw = trial_ssw;
+    update_hyperparameters();
+    objective = beta * sse + alpha * ssw;
+    values.mu = mu;
+    values.step = step.norm();
+    values.effective_parameters = gamma;
+    values.sum_squared_weights = ssw;
+    running = monitor.EndEpoch(*x, sse / num_errors, gradient_norm(), values);
+  }
+  return monitor.Finish(x);
+}
+
+}  // namespace propsense::train

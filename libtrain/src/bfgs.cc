@@ -1,0 +1,76 @@
+#include "propsense/train/bfgs.h"
+
+#include <cmath>
+
+#include "internal/evaluate.h"
+#include "internal/first_step.h"
+#include "propsense/train/epoch_monitor.h"
+
+namespace propsense::train {
+
+TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_search,
+                             const LineSearchOptions& line_search_options,
+                             const StoppingCriteria& stopping, Vector* x,
+                             const TrainingHooks& hooks) {
+  constexpr std::string_view kName = "trainbfg";
+  std::string error;
+  if (!line_search_options.IsValid(&error) || !stopping.IsValid(&error)) {
+    return EpochMonitor::Invalid(kName, error);
+  }
+  EpochMonitor monitor(kName, stopping, kBfgsMinGradient, 6, hooks);
+  const Eigen::Index n = x->size();
+  double cost = 0.0;
+  Vector gradient(n);
+  Vector x_new(n), gradient_new(n);
+  Vector s(n), y(n), hy(n), direction(n);
+  Matrix inverse_hessian = Matrix::Identity(n, n);
+  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient);
+  direction = -gradient;
+  double previous_cost_change = 0.0;
+  while (running) {
+    const double slope = gradient.dot(direction);
+    const double first_step = internal::FirstTrialStep(line_search, line_search_options,
+                                                       previous_cost_change, slope, true);
+    const LineSearchResult found =
+        LineSearch(line_search, line_search_options, f, *x, direction, cost, gradient,
+                   first_step, &x_new, &gradient_new);
+    monitor.CountCostEvaluations(found.num_cost_evaluations);
+    monitor.CountGradientEvaluations(found.num_gradient_evaluations);
+    if (found.step == 0.0) {
+      // No lower finite cost along the direction.
+      if (found.num_non_finite > 0) {
+        monitor.Stop(StopReason::kNonFiniteCost,
+                     "Line search met only non-finite costs; returning the last good iterate.");
+      } else {
+        monitor.Stop(StopReason::kMinStep);
+      }
+      break;
+    }
+    previous_cost_change = found.cost - cost;
+    s = x_new - *x;
+    y = gradient_new - gradient;
+    x->swap(x_new);
+    gradient.swap(gradient_new);
+    cost = found.cost;
+    const double sy = s.dot(y);
+    if (sy > 1e-12 * s.norm() * y.norm()) {
+      // BFGS update of the inverse Hessian (Dennis & Schnabel 1983 eq. 9.2.12 in inverse form):
+      // H+ = H + ((s^T y + y^T H y) / (s^T y)^2) s s^T - (H y s^T + s y^T H) / s^T y.
+      hy.noalias() = inverse_hessian * y;
+      const double yhy = y.dot(hy);
+      inverse_hessian.noalias() += ((sy + yhy) / (sy * sy)) * (s * s.transpose());
+      inverse_hessian.noalias() -= (hy * s.transpose() + s * hy.transpose()) / sy;
+    }
+    direction.noalias() = -inverse_hessian * gradient;
+    if (!(gradient.dot(direction) < 0.0) || !direction.allFinite()) {
+      inverse_hessian.setIdentity();  // not downhill: restart from steepest descent
+      direction = -gradient;
+    }
+    EpochValues values;
+    values.step = found.step;
+    running = monitor.EndEpoch(*x, cost, gradient.norm(), values);
+  }
+  return monitor.Finish(x);
+}
+
+}  // namespace propsense::train

@@ -1,0 +1,121 @@
+#include "propsense/train/lbfgs.h"
+
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <vector>
+
+#include "internal/evaluate.h"
+#include "internal/option_check.h"
+#include "propsense/train/epoch_monitor.h"
+
+namespace propsense::train {
+namespace {
+
+constexpr std::string_view kName = "nlopt_lbfgs";
+
+struct CallbackContext {
+  DifferentiableFunction* f = nullptr;
+  EpochMonitor* monitor = nullptr;
+  Vector gradient;
+  double best_cost = std::numeric_limits<double>::infinity();
+};
+
+std::string_view ResultName(nlopt::result result) {
+  switch (result) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
+    case nlopt::MAXTIME_REACHED: return "maxtime reached";
+    default: return "failure";
+  }
+}
+
+// NLopt objective. An evaluation below every earlier cost is NLopt's next iterate: it goes
+// through the shared epoch driver, and a stop there ends NLopt through nlopt::forced_stop.
+double Objective(unsigned n, const double* x_data, double* gradient_data, void* data) {
+  auto& context = *static_cast<CallbackContext*>(data);
+  const Eigen::Map<const Vector> x(x_data, static_cast<Eigen::Index>(n));
+  double cost = 0.0;
+  bool ok;
+  if (gradient_data != nullptr) {
+    ok = internal::EvaluateCostAndGradient(*context.f, x, *context.monitor, &cost,
+                                           &context.gradient);
+  } else {
+    ok = internal::EvaluateCost(*context.f, x, *context.monitor, &cost);
+  }
+  if (!ok) {
+    if (context.monitor->stopped()) throw nlopt::forced_stop();  // too many in a row
+    // Rejected point: NLopt's line search backs off from an infinite cost.
+    if (gradient_data != nullptr) {
+      Eigen::Map<Vector>(gradient_data, static_cast<Eigen::Index>(n)).setZero();
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+  if (gradient_data != nullptr) {
+    Eigen::Map<Vector>(gradient_data, static_cast<Eigen::Index>(n)) = context.gradient;
+    if (cost < context.best_cost) {
+      context.best_cost = cost;
+      if (!context.monitor->EndEpoch(x, cost, context.gradient.norm())) {
+        throw nlopt::forced_stop();
+      }
+    }
+  }
+  return cost;
+}
+
+}  // namespace
+
+bool LbfgsOptions::IsValid(std::string* error) const {
+  return internal::Require(history >= 1, "lbfgs.history", "must be >= 1",
+                           static_cast<double>(history), error);
+}
+
+TrainingSummary MinimizeLbfgs(DifferentiableFunction& f, const LbfgsOptions& options,
+                              const StoppingCriteria& stopping, Vector* x,
+                              const TrainingHooks& hooks) {
+  std::string error;
+  if (!options.IsValid(&error) || !stopping.IsValid(&error)) {
+    return EpochMonitor::Invalid(kName, error);
+  }
+  EpochMonitor monitor(kName, stopping, kLbfgsMinGradient, 6, hooks);
+  const Eigen::Index n = x->size();
+  CallbackContext context;
+  context.f = &f;
+  context.monitor = &monitor;
+  context.gradient.resize(n);
+  double cost = 0.0;
+  if (!internal::StartAt(f, *x, monitor, &cost, &context.gradient)) return monitor.Finish(x);
+  context.best_cost = cost;
+  try {
+    nlopt::opt optimizer(nlopt::LD_LBFGS, static_cast<unsigned>(n));
+    optimizer.set_min_objective(&Objective, &context);
+    optimizer.set_vector_storage(static_cast<unsigned>(options.history));
+    optimizer.set_ftol_rel(0.0);
+    optimizer.set_xtol_rel(0.0);
+    if (std::isfinite(stopping.max_time_s)) optimizer.set_maxtime(stopping.max_time_s);
+    std::vector<double> x_nlopt(x->data(), x->data() + n);
+    double final_cost = 0.0;
+    const nlopt::result result = optimizer.optimize(x_nlopt, final_cost);
+    if (!monitor.stopped()) {
+      monitor.Stop(result == nlopt::MAXTIME_REACHED ? StopReason::kMaxTime : StopReason::kMinStep,
+                   "NLopt LD_LBFGS ended by itself (" + std::string(ResultName(result)) + ").");
+    }
+  } catch (const nlopt::forced_stop&) {
+    // Our own stop from the epoch driver (or a user request).
+    if (!monitor.stopped()) monitor.Stop(StopReason::kUserRequest);
+  } catch (const nlopt::roundoff_limited&) {
+    if (!monitor.stopped()) {
+      monitor.Stop(StopReason::kMinStep, "NLopt LD_LBFGS: no further progress (round-off limited).");
+    }
+  } catch (const std::exception& e) {
+    if (!monitor.stopped()) {
+      monitor.Stop(StopReason::kMinStep, std::string("NLopt LD_LBFGS failed: ") + e.what());
+    }
+  }
+  return monitor.Finish(x);
+}
+
+}  // namespace propsense::train

@@ -1,0 +1,94 @@
+#include "propsense/train/levenberg_marquardt.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "internal/damped_solve.h"
+#include "internal/evaluate.h"
+#include "internal/option_check.h"
+#include "propsense/train/epoch_monitor.h"
+
+namespace propsense::train {
+
+bool LevenbergMarquardtOptions::IsValid(std::string* error) const {
+  using internal::Require;
+  return Require(mu > 0.0 && std::isfinite(mu), "levenberg_marquardt.mu", "must be > 0", mu,
+                 error) &&
+         Require(mu_decrease > 0.0 && mu_decrease < 1.0, "levenberg_marquardt.mu_decrease",
+                 "must be in (0, 1)", mu_decrease, error) &&
+         Require(mu_increase > 1.0 && std::isfinite(mu_increase),
+                 "levenberg_marquardt.mu_increase", "must be > 1", mu_increase, error) &&
+         Require(mu_max > mu, "levenberg_marquardt.mu_max", "must be > levenberg_marquardt.mu",
+                 mu_max, error);
+}
+
+TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
+                                           const LevenbergMarquardtOptions& options,
+                                           const StoppingCriteria& stopping, Vector* x,
+                                           const TrainingHooks& hooks) {
+  constexpr std::string_view kName = "trainlm";
+  std::string error;
+  if (!options.IsValid(&error) || !stopping.IsValid(&error)) {
+    return EpochMonitor::Invalid(kName, error);
+  }
+  const Eigen::Index m = f.num_residuals();
+  if (m <= 0) return EpochMonitor::Invalid(kName, "f.num_residuals() must be > 0");
+  EpochMonitor monitor(kName, stopping, kLevenbergMarquardtMinGradient, 6, hooks);
+  const Eigen::Index n = x->size();
+  internal::DampedSolver solver(n);
+  Vector jt_r(n), step(n), x_trial(n);
+  Matrix jt_j(n, n);
+  double sum_squared = 0.0;
+  double cost = 0.0;
+  double mu = options.mu;
+  EpochValues values;
+  values.mu = mu;
+  // |grad cost| for cost = r^T r / m: 2 |J^T r| / m.
+  const auto gradient_norm = [&] { return 2.0 * jt_r.norm() / static_cast<double>(m); };
+  const auto normal_equations = [&](const Vector& at) {
+    monitor.CountGradientEvaluations();
+    return f.EvaluateNormalEquations(at, &sum_squared, &jt_r, &jt_j) &&
+           std::isfinite(sum_squared) && jt_r.allFinite() && jt_j.allFinite();
+  };
+  bool running;
+  if (!internal::EvaluateCost(f, *x, monitor, &cost) || !normal_equations(*x)) {
+    monitor.Start(*x, std::numeric_limits<double>::quiet_NaN(), 0.0, values);
+    running = false;
+  } else {
+    running = monitor.Start(*x, cost, gradient_norm(), values);
+  }
+  while (running) {
+    // Increase mu until the cost falls (MATLAB trainlm).
+    bool accepted = false;
+    double trial_cost = 0.0;
+    while (mu <= options.mu_max) {
+      if (solver.Solve(jt_j, 1.0, mu, jt_r, &step)) {  // (J^T J + mu I) dx = -J^T r
+        x_trial.noalias() = *x + step;
+        if (internal::EvaluateCost(f, x_trial, monitor, &trial_cost) && trial_cost < cost) {
+          accepted = true;
+          mu = std::max(mu * options.mu_decrease, kLevenbergMarquardtMuFloor);
+          break;
+        }
+      }
+      mu *= options.mu_increase;
+      if (monitor.stopped() || monitor.TimeExceeded()) break;
+    }
+    if (!accepted) {
+      if (!monitor.stopped()) monitor.Stop(StopReason::kMuMax);
+      break;
+    }
+    x->swap(x_trial);
+    cost = trial_cost;
+    if (!normal_equations(*x)) {
+      monitor.Stop(StopReason::kNonFiniteCost,
+                   "Jacobian not finite after an LM step; returning the last good iterate.");
+      break;
+    }
+    values.mu = mu;
+    values.step = step.norm();
+    running = monitor.EndEpoch(*x, cost, gradient_norm(), values);
+  }
+  return monitor.Finish(x);
+}
+
+}  // namespace propsense::train

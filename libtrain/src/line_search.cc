@@ -1,0 +1,451 @@
+#include "propsense/train/line_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "internal/option_check.h"
+
+namespace propsense::train {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Golden-section ratio tau = (sqrt(5) - 1) / 2 (Scales 1985 §2.2; MATLAB srchgol's 0.618).
+constexpr double kTau = 0.6180339887498949;
+
+// E(x + a d) and dE/da = grad E(x + a d) . d, with the work vectors of the caller.
+class LineFunction {
+ public:
+  LineFunction(DifferentiableFunction& f, const Eigen::Ref<const Vector>& x,
+               const Eigen::Ref<const Vector>& d, Vector* x_work, Vector* gradient_work)
+      : f_(f), x_(x), d_(d), x_work_(*x_work), gradient_work_(*gradient_work) {}
+
+  // Cost at step a (+inf when not finite); derivative when requested.
+  double Value(double a, double* derivative = nullptr) {
+    x_work_.noalias() = x_ + a * d_;
+    double cost = 0.0;
+    const bool ok = f_.Evaluate(x_work_, &cost, derivative ? &gradient_work_ : nullptr);
+    ++num_cost_;
+    if (derivative) ++num_gradient_;
+    last_step_ = a;
+    last_has_gradient_ = ok && derivative != nullptr;
+    if (!ok || !std::isfinite(cost)) {
+      ++num_non_finite_;
+      if (derivative) *derivative = kInf;
+      last_cost_ = kInf;
+      return kInf;
+    }
+    last_cost_ = cost;
+    if (derivative) *derivative = gradient_work_.dot(d_);
+    return cost;
+  }
+
+  // Leaves x_work = x + a d and gradient_work = its gradient; returns the cost.
+  double Finish(double a, double cost0, const Eigen::Ref<const Vector>& gradient0) {
+    if (a == 0.0) {
+      x_work_ = x_;
+      gradient_work_ = gradient0;
+      return cost0;
+    }
+    if (last_step_ == a && last_has_gradient_) return last_cost_;
+    double derivative = 0.0;
+    return Value(a, &derivative);
+  }
+
+  int num_cost() const { return num_cost_; }
+  int num_gradient() const { return num_gradient_; }
+  int num_non_finite() const { return num_non_finite_; }
+
+ private:
+  DifferentiableFunction& f_;
+  const Eigen::Ref<const Vector>& x_;
+  const Eigen::Ref<const Vector>& d_;
+  Vector& x_work_;
+  Vector& gradient_work_;
+  int num_cost_ = 0;
+  int num_gradient_ = 0;
+  int num_non_finite_ = 0;
+  double last_step_ = std::numeric_limits<double>::quiet_NaN();
+  double last_cost_ = kInf;
+  bool last_has_gradient_ = false;
+};
+
+// Minimiser of the cubic through (a, fa, da), (b, fb, db); NaN when it has none
+// (Nocedal & Wright 2006, eq. 3.59).
+double CubicMinimizer(double a, double fa, double da, double b, double fb, double db) {
+  const double d1 = da + db - 3.0 * (fa - fb) / (a - b);
+  const double radicand = d1 * d1 - da * db;
+  if (!(radicand >= 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double d2 = std::copysign(std::sqrt(radicand), b - a);
+  const double denominator = db - da + 2.0 * d2;
+  if (denominator == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return b - (b - a) * (db + d2 - d1) / denominator;
+}
+
+struct Search {
+  double step = 0.0;
+  double cost = 0.0;
+};
+
+// srchcha: Charalambous (1992). Interval location by doubling the step until the minimum is
+// bracketed, then sectioning with safeguarded cubic interpolation (new point at least
+// gamma*(b-a) from either end) until the sufficient-decrease (alpha) and curvature
+// |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol.
+Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0, double dphi0,
+                    double initial_step) {
+  const double tol = o.delta / o.scale_tolerance;
+  const auto decrease_ok = [&](double a, double fa) { return fa <= phi0 + o.alpha * a * dphi0; };
+  double lo = 0.0, f_lo = phi0, d_lo = dphi0;
+  double hi = 0.0, f_hi = kInf, d_hi = kInf;
+  double b = initial_step;
+  bool bracketed = false;
+  int evaluations = 0;
+  // Interval location.
+  while (evaluations < o.max_iterations) {
+    double db = 0.0;
+    const double fb = line.Value(b, &db);
+    ++evaluations;
+    if (!decrease_ok(b, fb) || fb >= f_lo) {
+      hi = b, f_hi = fb, d_hi = db;
+      bracketed = true;
+      break;
+    }
+    if (std::abs(db) <= -o.beta * dphi0) return {b, fb};
+    if (db >= 0.0) {  // slope changed sign: minimum between the previous point and b
+      hi = lo, f_hi = f_lo, d_hi = d_lo;
+      lo = b, f_lo = fb, d_lo = db;
+      bracketed = true;
+      break;
+    }
+    lo = b, f_lo = fb, d_lo = db;
+    b *= 2.0;
+  }
+  if (!bracketed) return {lo, f_lo};
+  // Sectioning.
+  while (evaluations < o.max_iterations && std::abs(hi - lo) >= tol) {
+    const double left = std::min(lo, hi), right = std::max(lo, hi);
+    const double width = right - left;
+    double c = std::isfinite(f_hi) && std::isfinite(d_hi)
+                   ? CubicMinimizer(lo, f_lo, d_lo, hi, f_hi, d_hi)
+                   : std::numeric_limits<double>::quiet_NaN();
+    if (!std::isfinite(c)) c = 0.5 * (left + right);
+    c = std::clamp(c, left + o.gamma * width, right - o.gamma * width);
+    double dc = 0.0;
+    const double fc = line.Value(c, &dc);
+    ++evaluations;
+    if (!decrease_ok(c, fc) || fc >= f_lo) {
+      hi = c, f_hi = fc, d_hi = dc;
+    } else {
+      if (std::abs(dc) <= -o.beta * dphi0) return {c, fc};
+      if (dc * (hi - lo) >= 0.0) hi = lo, f_hi = f_lo, d_hi = d_lo;
+      lo = c, f_lo = fc, d_lo = dc;
+    }
+  }
+  return {lo, f_lo};
+}
+
+// srchbac: Dennis & Schnabel (1983) A6.3.1 backtracking (quadratic, then cubic model of
+// E(a), new step limited to [low_limit, up_limit] times the old), with the A6.3.1mod
+// extension: when the first step already decreases E sufficiently but E'(a) < beta E'(0), the
+// step is doubled (up to max_step) and then refined between the last good and the first bad
+// step.
+Search Backtracking(LineFunction& line, const LineSearchOptions& o, double phi0, double dphi0,
+                    double initial_step, double direction_norm) {
+  const auto decrease_ok = [&](double a, double fa) { return fa <= phi0 + o.alpha * a * dphi0; };
+  const double max_a = o.max_step / direction_norm;
+  const double min_a = o.min_step / direction_norm;
+  double a = std::min(initial_step, max_a);
+  double a_prev = 0.0, f_prev = 0.0;
+  bool first = true;
+  for (int evaluation = 0; evaluation < o.max_iterations; ++evaluation) {
+    const double fa = line.Value(a);
+    if (decrease_ok(a, fa)) {
+      if (!first || a >= max_a) return {a, fa};
+      double da = 0.0;
+      line.Value(a, &da);
+      if (da >= o.beta * dphi0) return {a, fa};
+      // A6.3.1mod: extrapolate while alpha holds and beta fails.
+      double a_lo = a, f_lo = fa, d_lo = da;
+      double a_hi = a, f_hi = fa;
+      while (evaluation < o.max_iterations && a_lo < max_a) {
+        a_hi = std::min(2.0 * a_lo, max_a);
+        double d_hi = 0.0;
+        f_hi = line.Value(a_hi, &d_hi);
+        ++evaluation;
+        if (!decrease_ok(a_hi, f_hi)) break;
+        if (d_hi >= o.beta * dphi0) return {a_hi, f_hi};
+        a_lo = a_hi, f_lo = f_hi, d_lo = d_hi;
+      }
+      if (a_lo >= max_a || a_hi == a_lo) return {a_lo, f_lo};
+      // Refine in (a_lo, a_hi): a_lo satisfies alpha but not beta, a_hi fails alpha.
+      while (evaluation < o.max_iterations && (a_hi - a_lo) > min_a) {
+        const double width = a_hi - a_lo;
+        double increment = std::isfinite(f_hi)
+                               ? -d_lo * width * width / (2.0 * (f_hi - (f_lo + d_lo * width)))
+                               : 0.5 * width;
+        if (!(increment >= 0.2 * width)) increment = 0.2 * width;
+        if (increment > 0.8 * width) increment = 0.8 * width;
+        const double c = a_lo + increment;
+        double dc = 0.0;
+        const double fc = line.Value(c, &dc);
+        ++evaluation;
+        if (!decrease_ok(c, fc)) {
+          a_hi = c, f_hi = fc;
+        } else {
+          if (dc >= o.beta * dphi0) return {c, fc};
+          a_lo = c, f_lo = fc, d_lo = dc;
+        }
+      }
+      return {a_lo, f_lo};
+    }
+    // Backtrack.
+    if (a < min_a) break;
+    double a_new;
+    if (!std::isfinite(fa)) {
+      a_new = o.up_limit * a;
+    } else if (first) {
+      a_new = -dphi0 * a * a / (2.0 * (fa - phi0 - dphi0 * a));  // minimiser of the quadratic
+    } else {
+      // Minimiser of the cubic through E(0), E'(0), E(a), E(a_prev) (D&S A6.3.1).
+      const double t1 = fa - phi0 - a * dphi0;
+      const double t2 = f_prev - phi0 - a_prev * dphi0;
+      const double ca = (t1 / (a * a) - t2 / (a_prev * a_prev)) / (a - a_prev);
+      const double cb = (-a_prev * t1 / (a * a) + a * t2 / (a_prev * a_prev)) / (a - a_prev);
+      if (ca == 0.0) {
+        a_new = -dphi0 / (2.0 * cb);
+      } else {
+        const double discriminant = cb * cb - 3.0 * ca * dphi0;
+        a_new = discriminant >= 0.0 ? (-cb + std::sqrt(discriminant)) / (3.0 * ca)
+                                    : o.up_limit * a;
+      }
+    }
+    if (!std::isfinite(a_new)) a_new = o.up_limit * a;
+    a_prev = a;
+    f_prev = fa;
+    a = std::clamp(a_new, o.low_limit * a, o.up_limit * a);
+    first = false;
+  }
+  return {0.0, phi0};
+}
+
+// Interval location shared by srchgol and srchbre: steps delta, 2 delta, 4 delta, ... (capped
+// at bmax) until E rises; the minimum then lies in [lo, hi] with E(mid) below both ends.
+struct Bracket {
+  double lo, mid, hi;
+  double f_mid;
+  bool found;      // false: E still falling at bmax (mid = bmax is returned)
+};
+Bracket LocateInterval(LineFunction& line, const LineSearchOptions& o, double phi0,
+                       double initial_step, int* evaluations) {
+  double a = 0.0, b = std::min(initial_step, o.bmax);
+  double fb = line.Value(b);
+  ++*evaluations;
+  if (fb >= phi0) {
+    // The minimum lies in (0, b): start sectioning with the golden point as the middle.
+    return {0.0, -1.0, b, kInf, true};
+  }
+  while (*evaluations < o.max_iterations) {
+    if (b >= o.bmax) return {a, b, b, fb, false};
+    const double c = std::min(2.0 * b, o.bmax);
+    const double fc = line.Value(c);
+    ++*evaluations;
+    if (fc >= fb) return {a, b, c, fb, true};
+    a = b;
+    b = c, fb = fc;
+  }
+  return {a, b, b, fb, false};
+}
+
+// srchgol: golden-section reduction of the bracket until it is shorter than tol.
+Search GoldenSection(LineFunction& line, const LineSearchOptions& o, double phi0,
+                     double initial_step) {
+  const double tol = o.delta / o.scale_tolerance;
+  int evaluations = 0;
+  const Bracket bracket = LocateInterval(line, o, phi0, initial_step, &evaluations);
+  if (!bracket.found) return {bracket.mid, bracket.f_mid};
+  double best = 0.0, f_best = phi0;
+  if (bracket.mid > 0.0 && bracket.f_mid < f_best) best = bracket.mid, f_best = bracket.f_mid;
+  double lo = bracket.lo, hi = bracket.hi;
+  double x1 = hi - kTau * (hi - lo), x2 = lo + kTau * (hi - lo);
+  double f1 = line.Value(x1), f2 = line.Value(x2);
+  evaluations += 2;
+  while (hi - lo >= tol && evaluations < o.max_iterations) {
+    if (f1 <= f2) {  // ties (two non-finite points too) shrink towards the start
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kTau * (hi - lo);
+      f1 = line.Value(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kTau * (hi - lo);
+      f2 = line.Value(x2);
+    }
+    ++evaluations;
+  }
+  if (f1 < f_best) best = x1, f_best = f1;
+  if (f2 < f_best) best = x2, f_best = f2;
+  return {best, f_best};
+}
+
+// srchbre: Brent (1973) ch. 5 localmin on the located interval: parabolic interpolation through
+// the three best points when it falls inside the interval and moves less than half the step
+// before last, golden section otherwise; stops when the interval is within tol of the best x.
+Search Brent(LineFunction& line, const LineSearchOptions& o, double phi0, double initial_step) {
+  const double tol = o.delta / o.scale_tolerance;
+  const double golden = 1.0 - kTau;  // 0.381966
+  int evaluations = 0;
+  const Bracket bracket = LocateInterval(line, o, phi0, initial_step, &evaluations);
+  if (!bracket.found) return {bracket.mid, bracket.f_mid};
+  double lo = bracket.lo, hi = bracket.hi;
+  double xb, fb;  // best point so far
+  if (bracket.mid > 0.0) {
+    xb = bracket.mid, fb = bracket.f_mid;
+  } else {
+    xb = lo + golden * (hi - lo);
+    fb = line.Value(xb);
+    ++evaluations;
+  }
+  double w = xb, fw = fb, v = xb, fv = fb;
+  double step = 0.0, step_before = 0.0;
+  while (evaluations < o.max_iterations) {
+    const double middle = 0.5 * (lo + hi);
+    const double tol1 = 0.5 * tol;  // absolute tolerance on the step length
+    if (std::abs(xb - middle) <= 2.0 * tol1 - 0.5 * (hi - lo)) break;
+    bool parabolic = false;
+    if (std::abs(step_before) > tol1) {
+      // Parabola through (v, fv), (w, fw), (xb, fb).
+      double r = (xb - w) * (fb - fv);
+      double q = (xb - v) * (fb - fw);
+      double p = (xb - v) * q - (xb - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      const double previous = step_before;
+      step_before = step;
+      if (std::abs(p) < std::abs(0.5 * q * previous) && p > q * (lo - xb) &&
+          p < q * (hi - xb)) {
+        step = p / q;
+        const double u = xb + step;
+        if (u - lo < 2.0 * tol1 || hi - u < 2.0 * tol1) step = xb < middle ? tol1 : -tol1;
+        parabolic = true;
+      }
+    }
+    if (!parabolic) {
+      step_before = (xb >= middle) ? lo - xb : hi - xb;
+      step = golden * step_before;
+    }
+    const double u = std::abs(step) >= tol1 ? xb + step : xb + std::copysign(tol1, step);
+    const double fu = line.Value(u);
+    ++evaluations;
+    if (fu < fb || (fu == fb && std::isfinite(fu))) {
+      if (u >= xb) lo = xb; else hi = xb;
+      v = w, fv = fw;
+      w = xb, fw = fb;
+      xb = u, fb = fu;
+    } else {
+      if (u < xb) lo = u; else hi = u;
+      if (fu <= fw || w == xb) {
+        v = w, fv = fw;
+        w = u, fw = fu;
+      } else if (fu <= fv || v == xb || v == w) {
+        v = u, fv = fu;
+      }
+    }
+  }
+  if (!(fb < phi0)) return {0.0, phi0};
+  return {xb, fb};
+}
+
+}  // namespace
+
+std::string_view ToString(LineSearchType type) {
+  switch (type) {
+    case LineSearchType::kCharalambous: return "cha";
+    case LineSearchType::kBacktracking: return "bac";
+    case LineSearchType::kGoldenSection: return "gol";
+    case LineSearchType::kBrent: return "bre";
+  }
+  return "unknown";
+}
+
+std::string_view MatlabName(LineSearchType type) {
+  switch (type) {
+    case LineSearchType::kCharalambous: return "srchcha";
+    case LineSearchType::kBacktracking: return "srchbac";
+    case LineSearchType::kGoldenSection: return "srchgol";
+    case LineSearchType::kBrent: return "srchbre";
+  }
+  return "unknown";
+}
+
+std::optional<LineSearchType> LineSearchTypeFromString(std::string_view name) {
+  for (LineSearchType type : {LineSearchType::kCharalambous, LineSearchType::kBacktracking,
+                              LineSearchType::kGoldenSection, LineSearchType::kBrent}) {
+    if (name == ToString(type) || name == MatlabName(type)) return type;
+  }
+  return std::nullopt;
+}
+
+bool LineSearchOptions::IsValid(std::string* error) const {
+  using internal::Require;
+  return Require(scale_tolerance > 0.0, "line_search.scale_tolerance", "must be > 0", error) &&
+         Require(alpha > 0.0 && alpha < 1.0, "line_search.alpha", "must be in (0, 1)", error) &&
+         Require(beta > 0.0 && beta < 1.0, "line_search.beta", "must be in (0, 1)", error) &&
+         Require(alpha < beta, "line_search.alpha", "must be < line_search.beta", error) &&
+         Require(delta > 0.0 && std::isfinite(delta), "line_search.delta", "must be > 0", error) &&
+         Require(gamma > 0.0 && gamma < 0.5, "line_search.gamma", "must be in (0, 0.5)", error) &&
+         Require(low_limit > 0.0 && low_limit <= up_limit, "line_search.low_limit",
+                 "must be in (0, line_search.up_limit]", error) &&
+         Require(up_limit < 1.0, "line_search.up_limit", "must be < 1", error) &&
+         Require(max_step > 0.0, "line_search.max_step", "must be > 0", error) &&
+         Require(min_step > 0.0 && min_step < max_step, "line_search.min_step",
+                 "must be in (0, line_search.max_step)", error) &&
+         Require(bmax > 0.0, "line_search.bmax", "must be > 0", error) &&
+         Require(max_iterations >= 3, "line_search.max_iterations", "must be >= 3", error);
+}
+
+LineSearchResult LineSearch(LineSearchType type, const LineSearchOptions& options,
+                            DifferentiableFunction& f, const Eigen::Ref<const Vector>& x,
+                            const Eigen::Ref<const Vector>& direction, double cost0,
+                            const Eigen::Ref<const Vector>& gradient0, double initial_step,
+                            Vector* x_new, Vector* gradient_new) {
+  LineSearchResult result;
+  const double dphi0 = gradient0.dot(direction);
+  const double direction_norm = direction.norm();
+  x_new->resize(x.size());
+  gradient_new->resize(x.size());
+  LineFunction line(f, x, direction, x_new, gradient_new);
+  Search search{0.0, cost0};
+  if (dphi0 < 0.0 && direction_norm > 0.0 && std::isfinite(dphi0)) {
+    const double a0 = initial_step > 0.0 && std::isfinite(initial_step) ? initial_step
+                                                                         : options.delta;
+    switch (type) {
+      case LineSearchType::kCharalambous:
+        search = Charalambous(line, options, cost0, dphi0, a0);
+        break;
+      case LineSearchType::kBacktracking:
+        search = Backtracking(line, options, cost0, dphi0, a0, direction_norm);
+        break;
+      case LineSearchType::kGoldenSection:
+        search = GoldenSection(line, options, cost0, a0);
+        break;
+      case LineSearchType::kBrent:
+        search = Brent(line, options, cost0, a0);
+        break;
+    }
+  }
+  if (!(search.cost < cost0) || !(search.step > 0.0)) search = {0.0, cost0};
+  result.step = search.step;
+  result.cost = line.Finish(search.step, cost0, gradient0);
+  if (!std::isfinite(result.cost)) {  // the gradient failed at the accepted point
+    result.step = 0.0;
+    result.cost = line.Finish(0.0, cost0, gradient0);
+  }
+  result.sufficient_decrease =
+      result.step > 0.0 && result.cost <= cost0 + options.alpha * result.step * dphi0;
+  result.num_cost_evaluations = line.num_cost();
+  result.num_gradient_evaluations = line.num_gradient();
+  result.num_non_finite = line.num_non_finite();
+  return result;
+}
+
+}  // namespace propsense::train
