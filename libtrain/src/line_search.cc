@@ -90,7 +90,9 @@ struct Search {
 // srchcha: Charalambous (1992). Interval location by doubling the step until the minimum is
 // bracketed, then sectioning with safeguarded cubic interpolation (new point at least
 // gamma*(b-a) from either end) until the sufficient-decrease (alpha) and curvature
-// |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol.
+// |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol. (The bracketing
+// and sectioning logic is the one Fletcher 1987 §2.6 and Nocedal & Wright 2006 Alg. 3.5/3.6
+// also describe.)
 Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0, double dphi0,
                     double initial_step) {
   const double tol = o.delta / o.scale_tolerance;
@@ -121,8 +123,9 @@ Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0,
     b *= 2.0;
   }
   if (!bracketed) return {lo, f_lo};
-  // Sectioning.
-  while (evaluations < o.max_iterations && std::abs(hi - lo) >= tol) {
+  // Sectioning. The tol test only ends the search once some decrease was found (lo > 0);
+  // until then the interval keeps shrinking towards 0 (up to max_iterations evaluations).
+  while (evaluations < o.max_iterations && (std::abs(hi - lo) >= tol || lo == 0.0)) {
     const double left = std::min(lo, hi), right = std::max(lo, hi);
     const double width = right - left;
     double c = std::isfinite(f_hi) && std::isfinite(d_hi)

@@ -77,7 +77,7 @@ class EpochMonitor {
   StoppingCriteria stopping_;
   double min_gradient_;
   int max_fail_;
-  const TrainingHooks& hooks_;
+  TrainingHooks hooks_;  // a copy: the monitor may outlive a temporary
   std::chrono::steady_clock::time_point start_time_;
   TrainingSummary summary_;
   int epoch_ = 0;
