@@ -272,7 +272,8 @@ Search GoldenSection(LineFunction& line, const LineSearchOptions& o, double phi0
   double x1 = hi - kTau * (hi - lo), x2 = lo + kTau * (hi - lo);
   double f1 = line.Value(x1), f2 = line.Value(x2);
   evaluations += 2;
-  while (hi - lo >= tol && evaluations < o.max_iterations) {
+  // As in srchcha, the tol test only ends the search once a point below E(0) is known.
+  while ((hi - lo >= tol || !(std::min(f1, f2) < f_best)) && evaluations < o.max_iterations) {
     if (f1 <= f2) {  // ties (two non-finite points too) shrink towards the start
       hi = x2, x2 = x1, f2 = f1;
       x1 = hi - kTau * (hi - lo);
@@ -311,8 +312,8 @@ Search Brent(LineFunction& line, const LineSearchOptions& o, double phi0, double
   double step = 0.0, step_before = 0.0;
   while (evaluations < o.max_iterations) {
     const double middle = 0.5 * (lo + hi);
-    const double tol1 = 0.5 * tol;  // absolute tolerance on the step length
-    if (std::abs(xb - middle) <= 2.0 * tol1 - 0.5 * (hi - lo)) break;
+    const double tol1 = fb < phi0 ? 0.5 * tol : 0.5 * std::min(tol, 0.25 * (hi - lo));
+    if (fb < phi0 && std::abs(xb - middle) <= 2.0 * tol1 - 0.5 * (hi - lo)) break;
     bool parabolic = false;
     if (std::abs(step_before) > tol1) {
       // Parabola through (v, fv), (w, fw), (xb, fb).

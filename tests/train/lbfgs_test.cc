@@ -1,0 +1,88 @@
+// NLopt LD_LBFGS behind the shared epoch driver, including early stopping.
+#include "propsense/train/lbfgs.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "train/test_functions.h"
+
+namespace propsense::train {
+namespace {
+
+TEST(Lbfgs, ReachesTheRosenbrockWoodAndQuadraticMinima) {
+  {
+    testing::Rosenbrock f;
+    Vector x{{-1.2, 1.0}};
+    const TrainingSummary summary = MinimizeLbfgs(f, LbfgsOptions{}, StoppingCriteria{}, &x);
+    EXPECT_EQ(summary.stop_reason, StopReason::kMinGradient) << summary.BriefReport();
+    EXPECT_LT((x - Vector::Ones(2)).norm(), 1e-5);
+    EXPECT_EQ(summary.num_cost_evaluations, f.num_evaluations);
+  }
+  {
+    testing::Wood f;
+    Vector x{{-3.0, -1.0, -3.0, -1.0}};
+    const TrainingSummary summary = MinimizeLbfgs(f, LbfgsOptions{}, StoppingCriteria{}, &x);
+    EXPECT_EQ(summary.stop_reason, StopReason::kMinGradient) << summary.BriefReport();
+    EXPECT_LT((x - Vector::Ones(4)).norm(), 1e-5);
+  }
+  {
+    testing::Quadratic f;
+    Vector x = Vector::Zero(10);
+    const TrainingSummary summary = MinimizeLbfgs(f, LbfgsOptions{}, StoppingCriteria{}, &x);
+    EXPECT_EQ(summary.stop_reason, StopReason::kMinGradient) << summary.BriefReport();
+    EXPECT_LT((x - f.minimiser()).norm(), 1e-6);
+  }
+}
+
+TEST(Lbfgs, FiresAnEpochForEveryImprovingIterateWithFallingCosts) {
+  testing::Rosenbrock f;
+  Vector x{{-1.2, 1.0}};
+  std::vector<double> costs;
+  TrainingHooks hooks;
+  hooks.on_epoch = [&](const EpochRecord& record) {
+    costs.push_back(record.cost);
+    return true;
+  };
+  const TrainingSummary summary = MinimizeLbfgs(f, LbfgsOptions{}, StoppingCriteria{}, &x, hooks);
+  ASSERT_EQ(costs.size(), static_cast<size_t>(summary.epochs + 1));
+  for (size_t k = 1; k < costs.size(); ++k) EXPECT_LT(costs[k], costs[k - 1]);
+}
+
+TEST(Lbfgs, EarlyStoppingOnValidationEndsNloptAndRestoresTheBestIterate) {
+  // Validation cost = distance to a point on the path, so it falls and then rises.
+  testing::Rosenbrock f;
+  Vector x{{-1.2, 1.0}};
+  const Vector target{{0.0, 0.0}};
+  std::vector<Vector> seen;
+  TrainingHooks hooks;
+  hooks.validation_cost = [&](const Eigen::Ref<const Vector>& at) {
+    seen.emplace_back(at);
+    return (at - target).norm();
+  };
+  StoppingCriteria stopping;
+  stopping.max_fail = 3;
+  const TrainingSummary summary = MinimizeLbfgs(f, LbfgsOptions{}, stopping, &x, hooks);
+  ASSERT_EQ(summary.stop_reason, StopReason::kMaxFail) << summary.BriefReport();
+  size_t best = 0;
+  for (size_t k = 1; k < seen.size(); ++k) {
+    if ((seen[k] - target).norm() < (seen[best] - target).norm()) best = k;
+  }
+  EXPECT_EQ(x, seen[best]);
+  EXPECT_EQ(summary.best_epoch, static_cast<int>(best));
+  EXPECT_EQ(summary.record.back().validation_failures, 3);
+  const int evaluations_at_stop = f.num_evaluations;
+  EXPECT_EQ(summary.num_cost_evaluations, evaluations_at_stop);  // NLopt ran no further
+  EXPECT_LT(summary.epochs, 30);
+}
+
+TEST(LbfgsOptions, BadHistoryIsNamed) {
+  LbfgsOptions options;
+  options.history = 0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("lbfgs.history"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace propsense::train

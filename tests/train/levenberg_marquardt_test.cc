@@ -1,0 +1,137 @@
+// trainlm: the first steps by hand (mu sequence and the damped normal-equation solve), minima,
+// regression recovery and the mu_max stop.
+#include "propsense/train/levenberg_marquardt.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "train/test_functions.h"
+
+namespace propsense::train {
+namespace {
+
+using testing::ExponentialRegression;
+using testing::RosenbrockResiduals;
+using testing::WoodResiduals;
+
+// Rosenbrock residuals and Jacobian written out again, independently of test_functions.h.
+double HandCost(double x1, double x2) {
+  const double r1 = 10.0 * (x2 - x1 * x1), r2 = 1.0 - x1;
+  return (r1 * r1 + r2 * r2) / 2.0;
+}
+
+struct HandStep {
+  double x1, x2, mu;
+  int trials;
+};
+
+// One trainlm epoch by hand: (J^T J + mu I) dx = -J^T r solved by Cramer's rule, mu *= 10
+// until the cost falls, then mu *= 0.1.
+HandStep HandEpoch(double x1, double x2, double mu) {
+  const double r1 = 10.0 * (x2 - x1 * x1), r2 = 1.0 - x1;
+  const double j11 = -20.0 * x1, j12 = 10.0, j21 = -1.0, j22 = 0.0;
+  const double a11 = j11 * j11 + j21 * j21, a12 = j11 * j12 + j21 * j22,
+               a22 = j12 * j12 + j22 * j22;
+  const double b1 = -(j11 * r1 + j21 * r2), b2 = -(j12 * r1 + j22 * r2);
+  for (int trial = 1;; ++trial) {
+    const double m11 = a11 + mu, m22 = a22 + mu;
+    const double det = m11 * m22 - a12 * a12;
+    const double dx1 = (b1 * m22 - a12 * b2) / det;
+    const double dx2 = (m11 * b2 - a12 * b1) / det;
+    if (HandCost(x1 + dx1, x2 + dx2) < HandCost(x1, x2)) {
+      return {x1 + dx1, x2 + dx2, mu * 0.1, trial};
+    }
+    mu *= 10.0;
+  }
+}
+
+TEST(LevenbergMarquardt, FirstStepsMatchAHandComputation) {
+  HandStep step{-1.2, 1.0, 1e-3, 0};
+  std::vector<HandStep> expected;
+  for (int k = 0; k < 3; ++k) {
+    step = HandEpoch(step.x1, step.x2, step.mu);
+    expected.push_back(step);
+  }
+  for (int epochs = 1; epochs <= 3; ++epochs) {
+    RosenbrockResiduals f;
+    Vector x = RosenbrockResiduals::Start();
+    StoppingCriteria stopping;
+    stopping.max_epochs = epochs;
+    const TrainingSummary summary =
+        MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, stopping, &x);
+    ASSERT_EQ(summary.epochs, epochs);
+    const HandStep& e = expected[static_cast<size_t>(epochs - 1)];
+    EXPECT_NEAR(x[0], e.x1, 1e-12);
+    EXPECT_NEAR(x[1], e.x2, 1e-12);
+    EXPECT_NEAR(summary.record.back().mu, e.mu, 1e-15 * e.mu);
+    EXPECT_NEAR(summary.record.back().cost, HandCost(e.x1, e.x2), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(1e-3, LevenbergMarquardtOptions{}.mu);
+}
+
+TEST(LevenbergMarquardt, ReachesTheRosenbrockAndWoodMinima) {
+  {
+    RosenbrockResiduals f;
+    Vector x = RosenbrockResiduals::Start();
+    const TrainingSummary summary =
+        MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, StoppingCriteria{}, &x);
+    EXPECT_TRUE(summary.usable()) << summary.BriefReport();
+    EXPECT_LT((x - Vector::Ones(2)).norm(), 1e-6);
+  }
+  {
+    WoodResiduals f;
+    Vector x = WoodResiduals::Start();
+    const TrainingSummary summary =
+        MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, StoppingCriteria{}, &x);
+    EXPECT_TRUE(summary.usable()) << summary.BriefReport();
+    EXPECT_LT((x - Vector::Ones(4)).norm(), 1e-6);
+  }
+}
+
+TEST(LevenbergMarquardt, RecoversTheExponentialModelFromNoisyData) {
+  ExponentialRegression f;
+  Vector x = ExponentialRegression::Start();
+  const TrainingSummary summary =
+      MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, StoppingCriteria{}, &x);
+  EXPECT_TRUE(summary.usable()) << summary.BriefReport();
+  // Noise sigma = 0.01 on 50 points: the fitted a, b, c lie within a few standard errors
+  // (~0.01) of the truth; the residual mean square is close to sigma^2.
+  EXPECT_NEAR(x[0], ExponentialRegression::kA, 0.05);
+  EXPECT_NEAR(x[1], ExponentialRegression::kB, 0.05);
+  EXPECT_NEAR(x[2], ExponentialRegression::kC, 0.05);
+  EXPECT_NEAR(summary.final_cost, 1e-4, 0.5e-4);
+}
+
+// Normal equations that point the wrong way: no LM step can lower the cost.
+class Misleading : public RosenbrockResiduals {
+ public:
+  bool Evaluate(const Eigen::Ref<const Vector>& x, double* cost, Vector* gradient) override {
+    *cost = 1.0 + (x - Start()).squaredNorm();
+    if (gradient) *gradient = 2.0 * (x - Start());
+    return true;
+  }
+};
+
+TEST(LevenbergMarquardt, StopsWhenMuExceedsMuMax) {
+  Misleading f;
+  Vector x = RosenbrockResiduals::Start();
+  const TrainingSummary summary =
+      MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, StoppingCriteria{}, &x);
+  EXPECT_EQ(summary.stop_reason, StopReason::kMuMax) << summary.BriefReport();
+  EXPECT_EQ(summary.epochs, 0);
+  EXPECT_EQ(x, RosenbrockResiduals::Start());
+  // mu = 1e-3, 1e-2, ..., 1e10: 14 trials, plus the initial cost.
+  EXPECT_EQ(summary.num_cost_evaluations, 15);
+}
+
+TEST(LevenbergMarquardtOptions, BadValuesNameTheField) {
+  LevenbergMarquardtOptions options;
+  options.mu_max = 1e-4;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("levenberg_marquardt.mu_max"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace propsense::train
