@@ -92,6 +92,19 @@ std::optional<LineSearchType> DefaultLineSearch(Algorithm algorithm) {
   }
 }
 
+MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm) {
+  MinimizerOptions options;
+  options.algorithm = algorithm;
+  if (algorithm == Algorithm::kConjugateGradientFletcherReeves ||
+      algorithm == Algorithm::kConjugateGradientPolakRibiere ||
+      algorithm == Algorithm::kConjugateGradientPowellBeale) {
+    options.stopping.max_epochs = 100;
+    options.stopping.min_gradient = 1e-6;
+    options.stopping.max_fail = 5 + 1;  // 2002: stop when numFail > 5
+  }
+  return options;
+}
+
 bool MinimizerOptions::IsValid(std::string* error) const {
   if (!stopping.IsValid(error)) return false;
   if (initial_mu && !(*initial_mu > 0.0)) {

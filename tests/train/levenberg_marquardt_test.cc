@@ -68,6 +68,11 @@ TEST(LevenbergMarquardt, FirstStepsMatchAHandComputation) {
     EXPECT_NEAR(summary.record.back().cost, HandCost(e.x1, e.x2), 1e-12);
   }
   EXPECT_DOUBLE_EQ(1e-3, LevenbergMarquardtOptions{}.mu);
+  // The Gauss–Newton-like first trial from (-1.2, 1) overshoots, so mu had to grow: the hand
+  // sequence covers the mu *= mu_inc branch as well as mu *= mu_dec.
+  EXPECT_GT(expected[0].trials, 1);
+  EXPECT_NEAR(expected[0].mu, 1e-3 * std::pow(10.0, expected[0].trials - 1) * 0.1,
+              1e-15);
 }
 
 TEST(LevenbergMarquardt, ReachesTheRosenbrockAndWoodMinima) {

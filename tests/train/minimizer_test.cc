@@ -73,6 +73,17 @@ TEST(Algorithm, DefaultsFollowTheMatlabTable) {
   EXPECT_FALSE(DefaultLineSearch(Algorithm::kScaledConjugateGradient).has_value());
 }
 
+TEST(MinimizerOptions, Legacy2002PresetChangesOnlyTheConjugateGradientFamily) {
+  const MinimizerOptions cgp = MatlabLegacy2002Options(Algorithm::kConjugateGradientPolakRibiere);
+  EXPECT_EQ(cgp.algorithm, Algorithm::kConjugateGradientPolakRibiere);
+  EXPECT_EQ(cgp.stopping.max_epochs, 100);
+  EXPECT_EQ(cgp.stopping.min_gradient, 1e-6);
+  EXPECT_EQ(cgp.stopping.max_fail, 6);
+  const MinimizerOptions scg = MatlabLegacy2002Options(Algorithm::kScaledConjugateGradient);
+  EXPECT_EQ(scg.stopping.max_epochs, 1000);
+  EXPECT_FALSE(scg.stopping.min_gradient.has_value());
+}
+
 TEST(MinimizerOptions, InvalidOptionsNameTheField) {
   struct Case {
     MinimizerOptions options;

@@ -69,6 +69,13 @@ struct MinimizerOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Defaults of MATLAB's 2002 toolbox (NNT 4) for reproducing papers of that era
+// (training-reference §2a notes): the CG family (traincgf/p/b) used epochs 100, max_fail 5 and
+// min_grad 1e-6, and stopped at numFail > max_fail, one epoch later than today's
+// val_fail >= max_fail; the preset therefore sets max_fail = 6 to give the 2002 stopping epoch.
+// Other algorithms get today's defaults.
+MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm);
+
 // Minimises f from *x (updated in place to the returned solution: the best-validation iterate
 // when validation stopping is active, else the last accepted iterate). Never throws for
 // numerical trouble: the summary says what happened. LM/BR need f to be a LeastSquaresFunction
