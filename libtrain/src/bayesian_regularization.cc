@@ -49,7 +49,7 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
   double ssw = x->squaredNorm();  // E_W
   double gamma = num_parameters;  // MATLAB trainbr starts from gamma = N
   double alpha = 0.0, beta = 0.0;
-  // Foresee & Hagan (1997) eq. 13: alpha = gamma / (2 E_W), beta = (m - gamma) / (2 E_D).
+  // Foresee & Hagan (1997), hyperparameter re-estimation: alpha = gamma / (2 E_W), beta = (m - gamma) / (2 E_D).
   const auto update_hyperparameters = [&] {
     alpha = ssw == 0.0 ? 1.0 : gamma / (2.0 * ssw);
     beta = sse == 0.0 ? 1.0 : (num_errors - gamma) / (2.0 * sse);
@@ -102,7 +102,8 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
       break;
     }
     // gamma = N - alpha tr((beta J^T J + alpha I)^{-1}) with J^T J from the start of the epoch
-    // (MacKay 1992 eq. 4.9 with the Gauss–Newton Hessian; Foresee & Hagan 1997 eq. 11).
+    // (MacKay 1992, effective number of parameters, with the Gauss–Newton Hessian of
+    // Foresee & Hagan 1997).
     const double trace = solver.TraceOfDampedInverse(jt_j, beta, alpha);
     if (std::isfinite(trace)) {
       gamma = std::clamp(num_parameters - alpha * trace, 0.0, num_parameters);

@@ -54,7 +54,7 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
     cost = found.cost;
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
-      // BFGS update of the inverse Hessian (Dennis & Schnabel 1983 eq. 9.2.12 in inverse form):
+      // BFGS update of the inverse Hessian (Dennis & Schnabel 1983 ch. 9, inverse form):
       // H+ = H + ((s^T y + y^T H y) / (s^T y)^2) s s^T - (H y s^T + s y^T H) / s^T y.
       hy.noalias() = inverse_hessian * y;
       const double yhy = y.dot(hy);

@@ -10,7 +10,7 @@ namespace propsense::train {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Golden-section ratio tau = (sqrt(5) - 1) / 2 (Scales 1985 §2.2; MATLAB srchgol's 0.618).
+// Golden-section ratio tau = (sqrt(5) - 1) / 2 (golden-section search; MATLAB srchgol's 0.618).
 constexpr double kTau = 0.6180339887498949;
 
 // E(x + a d) and dE/da = grad E(x + a d) . d, with the work vectors of the caller.
@@ -91,7 +91,7 @@ struct Search {
 // bracketed, then sectioning with safeguarded cubic interpolation (new point at least
 // gamma*(b-a) from either end) until the sufficient-decrease (alpha) and curvature
 // |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol. (The bracketing
-// and sectioning logic is the one Fletcher 1987 §2.6 and Nocedal & Wright 2006 Alg. 3.5/3.6
+// and sectioning logic is the one Fletcher 1987 ch. 2 and Nocedal & Wright 2006 ch. 3
 // also describe.)
 Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0, double dphi0,
                     double initial_step) {

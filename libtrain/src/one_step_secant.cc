@@ -56,7 +56,7 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
     if (epoch % n == 0 || !(sy > 0.0)) {
       direction = -gradient;
     } else {
-      // Battiti (1992) eq. 16: d = -g + A s + B y,
+      // Battiti (1992) one-step secant: d = -g + A s + B y,
       // A = -(1 + y^T y / s^T y) s^T g / s^T y + y^T g / s^T y,  B = s^T g / s^T y.
       const double sg = s.dot(gradient);
       const double a = -(1.0 + y.squaredNorm() / sy) * sg / sy + y.dot(gradient) / sy;

@@ -11,7 +11,7 @@
 namespace propsense::train {
 
 RpropOptions RpropOptions::Proben1Linear() {
-  // Prechelt (1994) Proben1, TR 21/94, §3.3: linear networks.
+  // Prechelt (1994) Proben1, TR 21/94, RPROP settings for linear networks.
   RpropOptions options;
   options.delta_increase = 1.2;
   options.delta_decrease = 0.5;
@@ -23,7 +23,7 @@ RpropOptions RpropOptions::Proben1Linear() {
 }
 
 RpropOptions RpropOptions::Proben1Mlp() {
-  // Prechelt (1994) Proben1, TR 21/94, §3.3: multilayer perceptrons.
+  // Prechelt (1994) Proben1, TR 21/94, RPROP settings for multilayer perceptrons.
   RpropOptions options = Proben1Linear();
   options.delta_increase = 1.1;
   options.delta_initial_random_low = 0.05;
@@ -79,14 +79,14 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
   values.step = delta.maxCoeff();
   bool running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
   while (running) {
-    // Riedmiller & Braun (1993) eqs. 4-7: adapt each Delta from the sign of g_prev * g.
+    // Riedmiller & Braun (1993) update-value rule: adapt each Delta from the sign of g_prev * g.
     for (Eigen::Index i = 0; i < n; ++i) {
       const double product = previous_gradient[i] * gradient[i];
       if (product > 0.0) {
         delta[i] = std::min(delta[i] * options.delta_increase, options.delta_max);
       } else if (product < 0.0) {
         delta[i] = std::max(delta[i] * options.delta_decrease, options.delta_min);
-        // iRPROP- (Igel & Huesken 2000, Fig. 2): forget the gradient, skip this weight.
+        // iRPROP- (Igel & Huesken 2000): forget the gradient, skip this weight.
         if (options.variant == RpropVariant::kIRpropMinus) gradient[i] = 0.0;
       }
       const double sign = gradient[i] > 0.0 ? 1.0 : (gradient[i] < 0.0 ? -1.0 : 0.0);

@@ -10,7 +10,7 @@ namespace propsense::train {
 
 bool ScaledConjugateGradientOptions::IsValid(std::string* error) const {
   using internal::Require;
-  // Moller (1993) §2: 0 < sigma <= 1e-4 and 0 < lambda_1 <= 1e-6 are the suggested ranges;
+  // Moller (1993): 0 < sigma <= 1e-4 and 0 < lambda_1 <= 1e-6 are the suggested ranges;
   // larger values are allowed but must be positive and finite.
   return Require(sigma > 0.0 && std::isfinite(sigma), "scg.sigma", "must be > 0", sigma,
                  error) &&

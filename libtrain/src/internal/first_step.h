@@ -7,10 +7,10 @@
 
 namespace propsense::train::internal {
 
-// Fletcher (1987, Practical Methods of Optimization, eq. 2.6.8) estimate a = 2 dE_prev / E'(0)
+// Fletcher (1987, Practical Methods of Optimization, ch. 2) initial-step estimate a = 2 dE_prev / E'(0)
 // from the previous epoch's cost change, never below delta (MATLAB's CG family). Quasi-Newton
 // directions (BFGS, OSS) with srchbac start from the full step a = 1 (Dennis & Schnabel 1983
-// §6.3).
+// ch. 6).
 inline double FirstTrialStep(LineSearchType type, const LineSearchOptions& options,
                              double previous_cost_change, double slope, bool quasi_newton) {
   if (quasi_newton && type == LineSearchType::kBacktracking) return 1.0;

@@ -22,7 +22,7 @@ inline constexpr double kBayesianRegularizationMinGradient = 1e-7;
 
 // Each epoch: one LM step on F (as trainlm, with J^T J -> beta J^T J + alpha I and
 // J^T r -> beta J^T r + alpha x), then gamma = n - alpha tr((beta J^T J + alpha I)^{-1}),
-// alpha = gamma / (2 E_W), beta = (m - gamma) / (2 E_D) (Foresee & Hagan 1997, eqs. 11-13;
+// alpha = gamma / (2 E_W), beta = (m - gamma) / (2 E_D) (Foresee & Hagan 1997;
 // J^T J from the start of the epoch, as in MATLAB). Starts from gamma = n. The cost reported
 // is f's cost (E_D / m): E_D at trial points is taken as m * cost, so f must not fold a
 // regulariser into its cost. Validation stopping is off by default (max_fail 0). gamma and E_W

@@ -5,7 +5,7 @@
 //   srchcha  Charalambous (1992), IEE Proc. G 139(3): cubic interpolation + sectioning;
 //   srchbac  Dennis & Schnabel (1983), Numerical Methods for Unconstrained Optimization,
 //            Alg. A6.3.1 (backtracking) with the A6.3.1mod beta-condition extension;
-//   srchgol  golden-section search (Scales 1985, Introduction to Non-linear Optimization, §2.2);
+//   srchgol  golden-section search (Scales 1985, Introduction to Non-linear Optimization);
 //   srchbre  Brent (1973), Algorithms for Minimization without Derivatives, ch. 5
 //            (golden section + parabolic interpolation; Scales 1985 p. 46).
 #include <optional>

@@ -10,7 +10,7 @@ namespace propsense::train {
 inline constexpr double kOneStepSecantMinGradient = 1e-10;
 
 // Each epoch: one line search (first trial step 1) along d = -g + A s + B y (Battiti 1992
-// eq. 16, s = last step, y = change of gradient); restart to -g every n epochs or when d is not
+// one-step secant, s = last step, y = change of gradient); restart to -g every n epochs or when d is not
 // a descent direction. A zero step stops the run with kMinStep.
 TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType line_search,
                                       const LineSearchOptions& line_search_options,
