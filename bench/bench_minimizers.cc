@@ -74,5 +74,8 @@ int main() {
                 w.cost_evaluations, w.gradient_evaluations, w.error,
                 std::string(propsense::train::ToString(w.summary.stop_reason)).c_str());
   }
+  std::printf("\ntrainbr minimises beta E_D + alpha E_W, not E_D: on these zero-residual problems "
+              "from the standard starts the evidence update drives gamma -> 0 and the weights to "
+              "0, so its rows do not measure reaching x*.\n");
   return 0;
 }

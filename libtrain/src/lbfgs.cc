@@ -1,6 +1,7 @@
 #include "propsense/train/lbfgs.h"
 
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <nlopt.hpp>
 #include <vector>
@@ -19,6 +20,8 @@ struct CallbackContext {
   EpochMonitor* monitor = nullptr;
   Vector gradient;
   double best_cost = std::numeric_limits<double>::infinity();
+  // An exception from f or a hook, carried across NLopt's C code and rethrown to the caller.
+  std::exception_ptr error;
 };
 
 std::string_view ResultName(nlopt::result result) {
@@ -35,8 +38,8 @@ std::string_view ResultName(nlopt::result result) {
 
 // NLopt objective. An evaluation below every earlier cost is NLopt's next iterate: it goes
 // through the shared epoch driver, and a stop there ends NLopt through nlopt::forced_stop.
-double Objective(unsigned n, const double* x_data, double* gradient_data, void* data) {
-  auto& context = *static_cast<CallbackContext*>(data);
+double ObjectiveUnguarded(unsigned n, const double* x_data, double* gradient_data,
+                          CallbackContext& context) {
   const Eigen::Map<const Vector> x(x_data, static_cast<Eigen::Index>(n));
   double cost = 0.0;
   bool ok;
@@ -64,6 +67,18 @@ double Objective(unsigned n, const double* x_data, double* gradient_data, void* 
     }
   }
   return cost;
+}
+
+double Objective(unsigned n, const double* x_data, double* gradient_data, void* data) {
+  auto& context = *static_cast<CallbackContext*>(data);
+  try {
+    return ObjectiveUnguarded(n, x_data, gradient_data, context);
+  } catch (const nlopt::forced_stop&) {
+    throw;
+  } catch (...) {
+    context.error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
 }
 
 }  // namespace
@@ -104,7 +119,8 @@ TrainingSummary MinimizeLbfgs(DifferentiableFunction& f, const LbfgsOptions& opt
                    "NLopt LD_LBFGS ended by itself (" + std::string(ResultName(result)) + ").");
     }
   } catch (const nlopt::forced_stop&) {
-    // Our own stop from the epoch driver (or a user request).
+    // Our own stop from the epoch driver, or an exception from f or a hook (rethrown below).
+    if (context.error) std::rethrow_exception(context.error);
     if (!monitor.stopped()) monitor.Stop(StopReason::kUserRequest);
   } catch (const nlopt::roundoff_limited&) {
     if (!monitor.stopped()) {

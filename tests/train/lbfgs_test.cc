@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 #include "train/test_functions.h"
@@ -74,6 +75,18 @@ TEST(Lbfgs, EarlyStoppingOnValidationEndsNloptAndRestoresTheBestIterate) {
   const int evaluations_at_stop = f.num_evaluations;
   EXPECT_EQ(summary.num_cost_evaluations, evaluations_at_stop);  // NLopt ran no further
   EXPECT_LT(summary.epochs, 30);
+}
+
+TEST(Lbfgs, PassesAnExceptionFromAHookThroughNlopt) {
+  testing::Rosenbrock f;
+  Vector x{{-1.2, 1.0}};
+  TrainingHooks hooks;
+  hooks.on_epoch = [](const EpochRecord& record) {
+    if (record.epoch == 2) throw std::runtime_error("hook failed");
+    return true;
+  };
+  EXPECT_THROW(MinimizeLbfgs(f, LbfgsOptions{}, StoppingCriteria{}, &x, hooks),
+               std::runtime_error);
 }
 
 TEST(LbfgsOptions, BadHistoryIsNamed) {

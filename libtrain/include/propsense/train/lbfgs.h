@@ -19,7 +19,8 @@ inline constexpr double kLbfgsMinGradient = 1e-6;
 // one is taken as NLopt's next iterate and counted as an epoch: the shared epoch driver records
 // it, applies every stopping test (validation stopping included) and fires on_epoch; a stop
 // calls NLopt's force_stop. When NLopt itself ends (its own tolerances or round-off), the run
-// stops with kMinStep and the message names NLopt's result. NLopt exceptions are caught here.
+// stops with kMinStep and the message names NLopt's result. NLopt exceptions are caught here;
+// an exception thrown by f or a hook is carried through NLopt and rethrown to the caller.
 TrainingSummary MinimizeLbfgs(DifferentiableFunction& f, const LbfgsOptions& options,
                               const StoppingCriteria& stopping, Vector* x,
                               const TrainingHooks& hooks = {});
