@@ -209,8 +209,7 @@ TEST_P(EveryAlgorithm, StopsWhenTheHookAsksAndFiresOncePerEpoch) {
   EXPECT_EQ(summary.stop_reason, StopReason::kUserRequest) << summary.BriefReport();
   EXPECT_EQ(epochs, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(summary.epochs, 3);
-  EXPECT_EQ(summary.algorithm, MatlabName(GetParam()) == "trainrp" ? "trainrp"
-                                                                  : std::string(MatlabName(GetParam())));
+  EXPECT_EQ(summary.algorithm, MatlabName(GetParam()));
   EXPECT_GT(summary.num_cost_evaluations, 0);
 }
 
