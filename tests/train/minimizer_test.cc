@@ -162,6 +162,68 @@ TEST(Minimize, RejectsAStartingPointOfTheWrongSize) {
   EXPECT_EQ(summary.stop_reason, StopReason::kInvalidOptions);
 }
 
+// The test functions' gradients against central differences, and the residual forms'
+// normal equations against J^T J / J^T r built from the same differences.
+void ExpectGradientMatchesCentralDifferences(DifferentiableFunction& f, const Vector& x) {
+  double cost = 0.0;
+  Vector gradient(x.size());
+  ASSERT_TRUE(f.Evaluate(x, &cost, &gradient));
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+    Vector plus = x, minus = x;
+    plus[i] += h;
+    minus[i] -= h;
+    double cost_plus = 0.0, cost_minus = 0.0;
+    f.Evaluate(plus, &cost_plus, nullptr);
+    f.Evaluate(minus, &cost_minus, nullptr);
+    EXPECT_NEAR(gradient[i], (cost_plus - cost_minus) / (2.0 * h),
+                1e-6 * std::max(1.0, std::abs(gradient[i])));
+  }
+}
+
+TEST(TestFunctions, GradientsMatchCentralDifferencesAndMinimaAreZero) {
+  testing::Rosenbrock rosenbrock;
+  testing::Wood wood;
+  testing::Quadratic quadratic;
+  RosenbrockResiduals rosenbrock_ls;
+  WoodResiduals wood_ls;
+  QuadraticResiduals quadratic_ls;
+  testing::ExponentialRegression regression;
+  ExpectGradientMatchesCentralDifferences(rosenbrock, Vector{{-1.2, 1.0}});
+  ExpectGradientMatchesCentralDifferences(wood, Vector{{-3.0, -1.0, -3.0, -1.0}});
+  ExpectGradientMatchesCentralDifferences(quadratic, Vector::Zero(10));
+  ExpectGradientMatchesCentralDifferences(rosenbrock_ls, Vector{{-1.2, 1.0}});
+  ExpectGradientMatchesCentralDifferences(wood_ls, Vector{{-3.0, -1.0, -3.0, -1.0}});
+  ExpectGradientMatchesCentralDifferences(quadratic_ls, Vector::Ones(10));
+  ExpectGradientMatchesCentralDifferences(regression, testing::ExponentialRegression::Start());
+  // Scalar and residual forms agree: f = m * cost.
+  for (const Vector& x : {Vector{{-1.2, 1.0}}, Vector{{0.3, -0.7}}}) {
+    double f = 0.0, c = 0.0;
+    rosenbrock.Evaluate(x, &f, nullptr);
+    rosenbrock_ls.Evaluate(x, &c, nullptr);
+    EXPECT_NEAR(f, 2.0 * c, 1e-12 * f);
+  }
+  const Vector w{{-3.0, -1.0, -3.0, -1.0}};
+  double f = 0.0, c = 0.0;
+  wood.Evaluate(w, &f, nullptr);
+  wood_ls.Evaluate(w, &c, nullptr);
+  EXPECT_NEAR(f, 6.0 * c, 1e-12 * f);
+  EXPECT_NEAR(f, 19192.0, 1e-9);  // MGH (1981): f(x0) = 19192 for Wood
+  wood.Evaluate(Vector::Ones(4), &f, nullptr);
+  EXPECT_EQ(f, 0.0);
+  quadratic.Evaluate(quadratic.minimiser(), &f, nullptr);
+  EXPECT_EQ(f, 0.0);
+  // Normal equations: J^T r = m/2 * gradient.
+  double sum_squared = 0.0;
+  Vector jt_r, gradient(4);
+  Matrix jt_j;
+  wood_ls.EvaluateNormalEquations(w, &sum_squared, &jt_r, &jt_j);
+  wood_ls.Evaluate(w, &c, &gradient);
+  EXPECT_NEAR(sum_squared, 6.0 * c, 1e-9);
+  EXPECT_LT((jt_r - 3.0 * gradient).norm(), 1e-9 * jt_r.norm());
+  EXPECT_LT((jt_j - jt_j.transpose()).norm(), 1e-12);
+}
+
 class EveryAlgorithm : public ::testing::TestWithParam<Algorithm> {};
 
 // Validation costs by epoch: best at epoch 2; epoch 3 equals it (no count), epoch 4 rises
