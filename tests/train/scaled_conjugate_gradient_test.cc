@@ -48,7 +48,6 @@ TEST(ScaledConjugateGradient, FirstTwoStepsMatchAHandComputationOnAQuadratic) {
   SmallQuadratic f;
   const Matrix& a = f.a;
   const Vector& b = f.b;
-  const double sigma = 5e-5;
   double lambda = 5e-7;
   const auto cost = [&](const Vector& w) { return 0.5 * w.dot(a * w) - b.dot(w); };
   // Hand computation of steps 1-8 (training-reference §2d). For a quadratic the finite
@@ -76,7 +75,6 @@ TEST(ScaledConjugateGradient, FirstTwoStepsMatchAHandComputationOnAQuadratic) {
   comparison = 2.0 * delta * (cost(w1) - cost(w2)) / (mu * mu);
   ASSERT_GE(comparison, 0.75);
   const double lambda2 = 0.25 * lambda;
-  (void)sigma;
 
   Vector x{{1.0, -1.0}};
   TrainingSummary one = RunEpochs(f, &x, 1);
