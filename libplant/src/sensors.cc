@@ -1,0 +1,91 @@
+#include "propsense/plant/sensors.h"
+
+#include <cmath>
+
+#include "propsense/plant/units.h"
+#include "propsense/train/error.h"
+
+namespace propsense::plant {
+namespace {
+
+constexpr const char* kSensorNames[kSensorCount] = {
+    "pitch_ratio",   "shaft_speed_rps", "ship_speed_mps", "fuel_index",
+    "fuel_flow_kgps", "shaft_torque_nm", "brake_power_w",  "mean_effective_pressure_pa"};
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  // SplitMix64 finaliser (Steele, Lea & Flood 2014).
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t Fnv1a(std::string_view text) {
+  std::uint64_t hash = 0xCBF29CE484222325ULL;  // FNV-1a 64-bit offset basis
+  for (char ch : text) {
+    hash ^= static_cast<unsigned char>(ch);
+    hash *= 0x100000001B3ULL;  // FNV 64-bit prime
+  }
+  return hash;
+}
+
+}  // namespace
+
+const char* ToString(SensorId id) { return kSensorNames[static_cast<int>(id)]; }
+
+bool FromString(std::string_view text, SensorId* id) {
+  for (int i = 0; i < kSensorCount; ++i) {
+    if (text == kSensorNames[i]) {
+      *id = static_cast<SensorId>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SensorParameters::IsValid(std::string* error) const {
+  for (int i = 0; i < kSensorCount; ++i) {
+    if (!std::isfinite(noise_std[i]) || noise_std[i] < 0.0) {
+      if (error != nullptr) *error = std::string(kSensorNames[i]) + ".noise_std: must be >= 0";
+      return false;
+    }
+  }
+  return true;
+}
+
+SensorBank::SensorBank(const SensorParameters& parameters, std::uint64_t seed)
+    : parameters_(parameters) {
+  std::string error;
+  if (!parameters_.IsValid(&error)) throw InputError("sensors: " + error);
+  for (int i = 0; i < kSensorCount; ++i) {
+    engines_[i].seed(StreamSeed(seed, static_cast<SensorId>(i)));
+  }
+}
+
+std::uint64_t SensorBank::StreamSeed(std::uint64_t seed, SensorId id) {
+  return SplitMix64(SplitMix64(seed) ^ Fnv1a(ToString(id)));
+}
+
+double SensorBank::StandardNormal(std::mt19937_64* engine) {
+  // Box-Muller on two uniforms in (0, 1] built from the top 53 bits of each word.
+  const double u1 = (static_cast<double>((*engine)() >> 11) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>((*engine)() >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+}
+
+void SensorBank::Measure(const SensorValues& true_values, const SensorFaultValues& faults,
+                         SensorValues* measured) {
+  for (int i = 0; i < kSensorCount; ++i) {
+    // Always draw, so a fault on one sensor never shifts the noise sequence of a later sample.
+    const double noise = parameters_.noise_std[i] * StandardNormal(&engines_[i]);
+    if (faults.stuck[i] && has_last_[i]) {
+      (*measured)[i] = last_[i];
+      continue;
+    }
+    (*measured)[i] = true_values[i] + noise + faults.offset[i];
+    last_[i] = (*measured)[i];
+    has_last_[i] = true;
+  }
+}
+
+}  // namespace propsense::plant
