@@ -66,18 +66,31 @@ std::uint64_t SensorBank::StreamSeed(std::uint64_t seed, SensorId id) {
   return SplitMix64(SplitMix64(seed) ^ Fnv1a(ToString(id)));
 }
 
-double SensorBank::StandardNormal(std::mt19937_64* engine) {
-  // Box-Muller on two uniforms in (0, 1] built from the top 53 bits of each word.
+void SensorBank::StandardNormalPair(std::mt19937_64* engine, double* first, double* second) {
+  // Box-Muller (1958) on two uniforms, u1 in (0, 1] and u2 in [0, 1), from the top 53 bits.
   const double u1 = (static_cast<double>((*engine)() >> 11) + 1.0) * 0x1.0p-53;
   const double u2 = static_cast<double>((*engine)() >> 11) * 0x1.0p-53;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  *first = radius * std::cos(2.0 * kPi * u2);
+  *second = radius * std::sin(2.0 * kPi * u2);
+}
+
+double SensorBank::NextNormal(int sensor) {
+  if (has_spare_[sensor]) {
+    has_spare_[sensor] = false;
+    return spare_[sensor];
+  }
+  double first = 0.0;
+  StandardNormalPair(&engines_[sensor], &first, &spare_[sensor]);
+  has_spare_[sensor] = true;
+  return first;
 }
 
 void SensorBank::Measure(const SensorValues& true_values, const SensorFaultValues& faults,
                          SensorValues* measured) {
   for (int i = 0; i < kSensorCount; ++i) {
     // Always draw, so a fault on one sensor never shifts the noise sequence of a later sample.
-    const double noise = parameters_.noise_std[i] * StandardNormal(&engines_[i]);
+    const double noise = parameters_.noise_std[i] * NextNormal(i);
     if (faults.stuck[i] && has_last_[i]) {
       (*measured)[i] = last_[i];
       continue;

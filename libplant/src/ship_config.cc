@@ -6,6 +6,7 @@
 #include "internal/json_reader.h"
 #include "internal/param_check.h"
 #include "propsense/plant/holtrop_mennen.h"
+#include "propsense/plant/hull_speed_table.h"
 #include "propsense/plant/units.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/error.h"
@@ -297,7 +298,8 @@ ShipConfig LoadShipConfig(const std::string& path) {
   return ParseShipConfig(text, std::filesystem::path(path).filename().string());
 }
 
-std::unique_ptr<Ship> BuildShip(const ShipConfig& config) {
+std::unique_ptr<Ship> BuildShip(const ShipConfig& config,
+                                std::optional<double> run_displacement_t) {
   std::shared_ptr<const PropellerModel> propeller;
   if (config.propeller_kind == PropellerModelKind::kBSeries) {
     propeller = std::make_shared<BSeriesPropeller>(config.b_series);
@@ -319,8 +321,16 @@ std::unique_ptr<Ship> BuildShip(const ShipConfig& config) {
     factors = std::make_shared<FixedPropulsionFactors>(config.fixed_wake_fraction,
                                                        config.fixed_thrust_deduction);
   }
+  if (run_displacement_t.has_value()) {
+    auto speed_table = std::make_shared<HullSpeedTable>(resistance, factors, *run_displacement_t,
+                                                  config.hull_table_max_speed_mps,
+                                                  kHullSpeedTableStep_mps);
+    resistance = speed_table;
+    factors = speed_table;
+  }
   PropulsionPlant plant(PitchActuator(config.pitch_actuator), DieselEngine(config.engine),
-                        Shaft(config.shaft), ShipMotion(config.ship_motion, resistance, factors),
+                        Shaft(config.shaft),
+                        ShipMotion(config.ship_motion, resistance, factors, run_displacement_t),
                         propeller);
   return std::unique_ptr<Ship>(new Ship{propeller, resistance, factors, std::move(plant),
                                         Governor(config.governor),

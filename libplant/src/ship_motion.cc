@@ -18,7 +18,8 @@ bool ShipMotionParameters::IsValid(std::string* error) const {
 
 ShipMotion::ShipMotion(const ShipMotionParameters& parameters,
                        std::shared_ptr<const ResistanceModel> resistance,
-                       std::shared_ptr<const PropulsionFactors> propulsion_factors)
+                       std::shared_ptr<const PropulsionFactors> propulsion_factors,
+                       std::optional<double> run_displacement_t)
     : parameters_(parameters),
       resistance_(std::move(resistance)),
       factors_(std::move(propulsion_factors)) {
@@ -26,16 +27,26 @@ ShipMotion::ShipMotion(const ShipMotionParameters& parameters,
   if (!parameters_.IsValid(&error)) throw InputError("ship motion: " + error);
   if (!resistance_) throw InputError("ship motion: resistance model missing");
   if (!factors_) throw InputError("ship motion: propulsion factors missing");
+  if (run_displacement_t.has_value()) {
+    run_inertia_kg_ = Mass(*run_displacement_t) + AddedMass(*run_displacement_t);
+    run_displacement_t_ = *run_displacement_t;
+  }
+}
+
+double ShipMotion::SurgeInertia(double displacement_t) const {
+  if (displacement_t == run_displacement_t_) return run_inertia_kg_;
+  return Mass(displacement_t) + AddedMass(displacement_t);
 }
 
 double ShipMotion::Mass(double displacement_t) const { return 1000.0 * displacement_t; }
 
 double ShipMotion::AddedMass(double displacement_t) const {
   const double volume_m3 = Mass(displacement_t) / parameters_.water_density_kgpm3;
+  const double cube_root = std::cbrt(volume_m3);  // V^(5/3) = V (V^(1/3))^2, cheaper than pow
   // Surge added mass -X_udot = 2.7 rho V^(5/3) / L^2 (Soding 1982, as quoted by Fossen,
   // Handbook of Marine Craft Hydrodynamics and Motion Control, 2011); coefficient from the file.
   return parameters_.added_mass_coefficient * parameters_.water_density_kgpm3 *
-         std::pow(volume_m3, 5.0 / 3.0) /
+         volume_m3 * cube_root * cube_root /
          (parameters_.length_waterline_m * parameters_.length_waterline_m);
 }
 
@@ -66,7 +77,7 @@ double ShipMotion::Acceleration(double ship_speed_mps, double displacement_t,
   const double force = -Resistance(ship_speed_mps, displacement_t, added_resistance_fraction) +
                        (1.0 - t) * parameters_.propeller_count * thrust_per_propeller_n +
                        external_force_n;
-  return force / (Mass(displacement_t) + AddedMass(displacement_t));
+  return force / SurgeInertia(displacement_t);
 }
 
 }  // namespace propsense::plant

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <sstream>
 
@@ -171,7 +172,7 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
                      std::to_string(config.hull.max_displacement_t()) + "] t");
   }
 
-  const std::unique_ptr<Ship> ship = BuildShip(config);
+  const std::unique_ptr<Ship> ship = BuildShip(config, delta);
   const PropulsionPlant& plant = ship->plant;
   const FaultSchedule faults(scenario.faults);
   const bool speed_demand = CommandIsSpeedDemand(scenario.mode);
@@ -378,6 +379,28 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
     }
   }
   return report;
+}
+
+MainRunReport SimulateShippedScenarios(const std::string& root, const SimulationOptions& options) {
+  namespace fs = std::filesystem;
+  if (!options.log_path.empty()) throw InputError("main: a log path cannot be given for many runs");
+  MainRunReport run;
+  run.ship_path = (fs::path(root) / "datasets" / "ships" / "ferry.json").string();
+  const fs::path dir = fs::path(root) / "datasets" / "scenarios";
+  if (!fs::is_directory(dir)) {
+    throw InputError("main: no scenario folder '" + dir.string() + "' (use --root DIR)");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".json") {
+      run.scenario_paths.push_back(entry.path().string());
+    }
+  }
+  std::sort(run.scenario_paths.begin(), run.scenario_paths.end());
+  const ShipConfig ship = LoadShipConfig(run.ship_path);
+  for (const std::string& path : run.scenario_paths) {
+    run.reports.push_back(Simulate(ship, LoadScenario(path), options));
+  }
+  return run;
 }
 
 std::string SimulationReport::ToText() const {

@@ -51,12 +51,16 @@ class SensorBank {
                SensorValues* measured);
   // Seed of one sensor's stream (SplitMix64 of the run seed and an FNV-1a hash of the name).
   static std::uint64_t StreamSeed(std::uint64_t seed, SensorId id);
-  // Standard normal draw from 64-bit words (Box-Muller), identical on every platform.
-  static double StandardNormal(std::mt19937_64* engine);
+  // Pair of independent standard normal draws from two 64-bit words (Box-Muller), identical
+  // on every platform (no std::normal_distribution, whose algorithm is unspecified).
+  static void StandardNormalPair(std::mt19937_64* engine, double* first, double* second);
 
  private:
   SensorParameters parameters_;
   std::array<std::mt19937_64, kSensorCount> engines_;
+  double NextNormal(int sensor);  // both values of each pair are used, in order
+  SensorValues spare_{};
+  std::array<bool, kSensorCount> has_spare_{};
   SensorValues last_{};
   std::array<bool, kSensorCount> has_last_{};
 };

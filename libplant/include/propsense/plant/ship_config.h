@@ -5,6 +5,7 @@
 // one is an InputError naming it ("ferry.json: engine.rated_speed_rpm: missing"); so are
 // unknown keys, wrong types and out-of-range values.
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -72,7 +73,11 @@ struct Ship {
   Combinator combinator;
   ShipSpeedController ship_speed_controller;
 };
-// Throws InputError if a part rejects its parameters.
-std::unique_ptr<Ship> BuildShip(const ShipConfig& config);
+// Throws InputError if a part rejects its parameters. With run_displacement_t the hull models
+// are wrapped in a HullSpeedTable at that displacement (0.005 m/s spacing) for fast runs.
+std::unique_ptr<Ship> BuildShip(const ShipConfig& config,
+                                std::optional<double> run_displacement_t = std::nullopt);
+// Spacing of the per-run hull speed table.
+inline constexpr double kHullSpeedTableStep_mps = 0.005;
 
 }  // namespace propsense::plant

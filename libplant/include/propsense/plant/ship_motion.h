@@ -6,6 +6,7 @@
 // interchangeable (hull.h interfaces).
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "propsense/plant/hull.h"
@@ -25,16 +26,20 @@ struct ShipMotionParameters {
 
 class ShipMotion {
  public:
-  // Throws InputError on invalid parameters or null models.
+  // Throws InputError on invalid parameters or null models. With run_displacement_t the surge
+  // inertia m - X_udot at that displacement is computed once (a run's loading is constant);
+  // other displacements are computed on each call (same result).
   ShipMotion(const ShipMotionParameters& parameters,
              std::shared_ptr<const ResistanceModel> resistance,
-             std::shared_ptr<const PropulsionFactors> propulsion_factors);
+             std::shared_ptr<const PropulsionFactors> propulsion_factors,
+             std::optional<double> run_displacement_t = std::nullopt);
   const ShipMotionParameters& parameters() const { return parameters_; }
   const ResistanceModel& resistance_model() const { return *resistance_; }
   const PropulsionFactors& propulsion_factors() const { return *factors_; }
 
   double Mass(double displacement_t) const;       // m = 1000 Delta [kg]
   double AddedMass(double displacement_t) const;  // -X_udot [kg], > 0
+  double SurgeInertia(double displacement_t) const;  // m - X_udot [kg]
   // Calm-water resistance times (1 + added_resistance_fraction) (fouling / weather fault).
   double Resistance(double ship_speed_mps, double displacement_t,
                     double added_resistance_fraction) const;
@@ -51,6 +56,8 @@ class ShipMotion {
   ShipMotionParameters parameters_;
   std::shared_ptr<const ResistanceModel> resistance_;
   std::shared_ptr<const PropulsionFactors> factors_;
+  double run_displacement_t_ = -1.0;  // no run displacement: never matches
+  double run_inertia_kg_ = 0.0;
 };
 
 }  // namespace propsense::plant

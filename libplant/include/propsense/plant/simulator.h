@@ -59,6 +59,15 @@ struct SimulationReport {
 SimulationReport Simulate(const ShipConfig& ship, const Scenario& scenario,
                           const SimulationOptions& options);
 
+// The project's main job for now: every scenario in <root>/datasets/scenarios (sorted by file
+// name) on <root>/datasets/ships/ferry.json, summaries only (options.log_path must be empty).
+struct MainRunReport {
+  std::string ship_path;
+  std::vector<std::string> scenario_paths;
+  std::vector<SimulationReport> reports;
+};
+MainRunReport SimulateShippedScenarios(const std::string& root, const SimulationOptions& options);
+
 // Steady state at a handle position (manoeuvring / economy curves) or at the efficiency
 // optimiser's point for a speed: shaft speed and pitch at their set points, ship speed from the
 // thrust balance (bisection). Used for the initial condition and the speed-vs-handle tables.

@@ -1,0 +1,46 @@
+#pragma once
+// Per-run speed table of a hull: the resistance R(u) and the propulsion factors w(u), t(u) of
+// any ResistanceModel / PropulsionFactors sampled at ONE displacement (a run's loading
+// condition is constant) on a fine uniform speed grid, so the simulator's right-hand side does
+// one cheap linear interpolation instead of three general model evaluations. At any other
+// displacement, at negative speed or beyond the grid, it forwards to the wrapped models (exact behaviour).
+// Interpolation error is stated by MaxRelativeError() and tested against the wrapped models.
+#include <memory>
+#include <vector>
+
+#include "propsense/plant/hull.h"
+
+namespace propsense::plant {
+
+class HullSpeedTable final : public ResistanceModel, public PropulsionFactors {
+ public:
+  // Samples the models at displacement_t on [0, max_speed_mps] with spacing speed_step_mps.
+  // Throws InputError for null models or non-positive range / step.
+  HullSpeedTable(std::shared_ptr<const ResistanceModel> resistance,
+                 std::shared_ptr<const PropulsionFactors> factors, double displacement_t,
+                 double max_speed_mps, double speed_step_mps);
+
+  double Resistance(double ship_speed_mps, double displacement_t) const override;
+  double WakeFraction(double ship_speed_mps, double displacement_t) const override;
+  double ThrustDeduction(double ship_speed_mps, double displacement_t) const override;
+
+  double displacement_t() const { return displacement_t_; }
+  // Largest relative difference to the wrapped models at the midpoints between nodes with
+  // u >= 0.5 m/s (computed at construction; resistance, wake and thrust deduction together).
+  double MaxRelativeError() const { return max_relative_error_; }
+
+ private:
+  struct Node {
+    double resistance_n, wake_fraction, thrust_deduction;
+  };
+  // Index and fraction for |u|; false when outside the grid.
+  bool Locate(double speed_abs, std::size_t* index, double* fraction) const;
+  std::shared_ptr<const ResistanceModel> resistance_;
+  std::shared_ptr<const PropulsionFactors> factors_;
+  double displacement_t_ = 0.0;
+  double step_ = 0.0, inverse_step_ = 0.0, max_speed_ = 0.0;
+  std::vector<Node> nodes_;
+  double max_relative_error_ = 0.0;
+};
+
+}  // namespace propsense::plant
