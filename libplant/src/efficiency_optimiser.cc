@@ -171,7 +171,12 @@ OperatingPointTable BuildOperatingPointTable(const PropulsionPlant& plant, doubl
     const double u = i * speed_step_mps;
     if (u > max_speed_mps + 1e-9) break;
     const OperatingPoint op = OptimiseOperatingPoint(plant, u, displacement_t, options);
-    if (!op.feasible) break;
+    if (!op.feasible) {
+      // Below the lowest feasible speed (even the least thrust of the bounds is too much) keep
+      // looking; above the highest (engine envelope) stop.
+      if (table.shaft_speed_rps.x.empty()) continue;
+      break;
+    }
     table.shaft_speed_rps.x.push_back(u);
     table.shaft_speed_rps.y.push_back(op.shaft_speed_rps);
     table.pitch_ratio.x.push_back(u);

@@ -262,6 +262,9 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
     plant.Derivative(state, stage_input, faults.PlantFaults(t), t, dxdt);
   };
 
+  const double window_start_s = static_cast<double>(steps) * h - kSteadyWindow_s;
+  double window_u_min = INFINITY, window_u_max = -INFINITY;
+  double window_n_min = INFINITY, window_n_max = -INFINITY;
   const auto wall_start = std::chrono::steady_clock::now();
   double command = command0;
   for (long k = 0; k <= steps; ++k) {
@@ -334,6 +337,12 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
                    sensor_faults.offset[static_cast<int>(SensorId::kShaftSpeed)], active});
       if (o.propeller_extrapolated) ++report.extrapolated_propeller_samples;
     }
+    if (t >= window_start_s) {
+      window_u_min = std::min(window_u_min, x[kShipSpeedState]);
+      window_u_max = std::max(window_u_max, x[kShipSpeedState]);
+      window_n_min = std::min(window_n_min, x[kShaftSpeedState]);
+      window_n_max = std::max(window_n_max, x[kShaftSpeedState]);
+    }
     if (k == steps) break;
     stepper.DoStep(system, &x, t, h);
     plant.Project(&x);
@@ -354,8 +363,10 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
   plant.Derivative(x, input, end_faults, t_end, &dxdt);
   report.final_ship_acceleration_mps2 = dxdt[kShipSpeedState];
   report.final_shaft_acceleration_rps2 = dxdt[kShaftSpeedState];
-  report.final_steady = std::abs(dxdt[kShipSpeedState]) < 1e-3 &&
-                        std::abs(dxdt[kShaftSpeedState]) < 1e-3;
+  report.final_window_speed_range_mps = window_u_max - window_u_min;
+  report.final_window_shaft_range_rps = window_n_max - window_n_min;
+  report.final_steady = report.final_window_speed_range_mps < kSteadySpeedBand_mps &&
+                        report.final_window_shaft_range_rps < kSteadyShaftBand_rps;
   report.faults_active_at_end = faults.ActiveFaults(t_end);
 
   if (options.record_log) {
@@ -418,9 +429,9 @@ std::string SimulationReport::ToText() const {
   };
   line("initial", initial);
   line("final  ", final);
-  out << "  final state " << (final_steady ? "steady" : "not steady") << " (du/dt "
-      << final_ship_acceleration_mps2 << " m/s^2, dn/dt " << final_shaft_acceleration_rps2
-      << " rev/s^2)\n";
+  out << "  final state " << (final_steady ? "steady" : "not steady") << " (last "
+      << kSteadyWindow_s << " s: ship speed within " << final_window_speed_range_mps
+      << " m/s, shaft speed within " << final_window_shaft_range_rps * 60.0 << " rpm)\n";
   out << "  faults: " << (faults.empty() ? "none" : "") << "\n";
   for (const std::string& f : faults) out << "    " << f << "\n";
   if (!faults_active_at_end.empty()) {
@@ -456,6 +467,8 @@ std::string SimulationReport::ToJson() const {
   j["final"] = OutputsJson(final);
   j["final_steady"] = final_steady;
   j["final_ship_acceleration_mps2"] = final_ship_acceleration_mps2;
+  j["final_window_speed_range_mps"] = final_window_speed_range_mps;
+  j["final_window_shaft_range_rps"] = final_window_shaft_range_rps;
   j["faults"] = faults;
   j["faults_active_at_end"] = faults_active_at_end;
   j["extrapolated_propeller_samples"] = extrapolated_propeller_samples;

@@ -51,7 +51,8 @@ struct OperatingPointTable {
   PiecewiseLinear pitch_ratio;
   double max_feasible_speed_mps = 0.0;
 };
-// Speeds speed_step, 2 speed_step, ... up to the highest feasible speed <= max_speed_mps.
+// Speeds k speed_step from the lowest to the highest feasible speed <= max_speed_mps (speeds
+// below the lowest feasible one need less thrust than the bounds allow and are skipped).
 OperatingPointTable BuildOperatingPointTable(const PropulsionPlant& plant, double displacement_t,
                                              double max_speed_mps, double speed_step_mps,
                                              const EfficiencyOptimiserOptions& options);

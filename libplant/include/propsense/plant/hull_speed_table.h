@@ -4,7 +4,8 @@
 // condition is constant) on a fine uniform speed grid, so the simulator's right-hand side does
 // one cheap linear interpolation instead of three general model evaluations. At any other
 // displacement, at negative speed or beyond the grid, it forwards to the wrapped models (exact behaviour).
-// Interpolation error is stated by MaxRelativeError() and tested against the wrapped models.
+// Interpolation error is stated by MaxRelativeError() and tested against the wrapped models
+// (ferry, 0.005 m/s spacing: about 2e-5 relative for u >= 0.5 m/s).
 #include <memory>
 #include <vector>
 

@@ -28,6 +28,10 @@ struct ColumnSummary {
   double min = 0.0, max = 0.0, final = 0.0;
 };
 
+inline constexpr double kSteadyWindow_s = 60.0;
+inline constexpr double kSteadySpeedBand_mps = 0.02;
+inline constexpr double kSteadyShaftBand_rps = 0.02;
+
 struct SimulationReport {
   std::string ship_name;
   std::string scenario_name;
@@ -43,7 +47,12 @@ struct SimulationReport {
   PlantOutputs final;             // true outputs at the end
   double final_ship_acceleration_mps2 = 0.0;
   double final_shaft_acceleration_rps2 = 0.0;
-  bool final_steady = false;      // |du/dt| < 1e-3 m/s^2 and |dn/dt| < 1e-3 rev/s^2
+  // Steady at the end: over the last kSteadyWindow_s of the run the true ship speed moved by
+  // less than kSteadySpeedBand_mps and the true shaft speed by less than kSteadyShaftBand_rps
+  // (noise in the measured speeds keeps the instantaneous accelerations from being zero).
+  bool final_steady = false;
+  double final_window_speed_range_mps = 0.0;
+  double final_window_shaft_range_rps = 0.0;
   std::vector<std::string> faults;          // every scheduled fault
   std::vector<std::string> faults_active_at_end;
   int extrapolated_propeller_samples = 0;   // logged rows outside the propeller's validity
