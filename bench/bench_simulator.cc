@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   // The report's realtime_factor uses wall time of the integration loop; on a shared machine
   // the thread's CPU time of the whole Simulate call (including building the ship, the hull
   // table and the trim) is printed as well.
-  double best = 0.0, best_wall = 1e9, best_cpu = 1e9;
+  double best = 0.0, best_wall = 1e9, best_cpu = 1e9, best_loop_cpu = 0.0;
   for (int repeat = 0; repeat < 5; ++repeat) {
     timespec cpu0{}, cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     const double cpu_s = static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
                          1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
     best_cpu = std::min(best_cpu, cpu_s);
+    best_loop_cpu = std::max(best_loop_cpu, r.cpu_realtime_factor);
     if (r.realtime_factor > best) {
       best = r.realtime_factor;
       best_wall = r.wall_s;
@@ -55,8 +56,9 @@ int main(int argc, char** argv) {
   }
   std::printf("simulator: ferry, %s, 3600 s at step %.3f s: best of 5 = %.0fx real time "
               "(%.2f ms wall per simulated hour in the loop; target >= 100000x, < 36 ms); "
-              "whole Simulate call %.2f ms thread CPU time\n",
-              scenario.name.c_str(), scenario.step_s, best, best_wall * 1e3, best_cpu * 1e3);
+              "per CPU second of the loop %.0fx; whole Simulate call %.2f ms thread CPU time\n",
+              scenario.name.c_str(), scenario.step_s, best, best_wall * 1e3, best_loop_cpu,
+              best_cpu * 1e3);
 
   // Where the time goes: one call of each part of the right-hand side, built as Simulate
   // builds it (per-run hull speed table and surge inertia at the run's displacement).
@@ -81,12 +83,16 @@ int main(int argc, char** argv) {
       calls);
   const double t_prop = NanosecondsPerCall(
       [&](int i) { return plant.propeller().Evaluate(2.0, 7.8 + jitter(i), 1.0).thrust_n; }, calls);
-  const double t_res = NanosecondsPerCall(
-      [&](int i) { return plant.ship().Resistance(9.0 + jitter(i), delta, 0.0); }, calls);
-  const double t_w = NanosecondsPerCall(
-      [&](int i) { return plant.ship().WakeFraction(9.0 + jitter(i), delta); }, calls);
-  const double t_t = NanosecondsPerCall(
-      [&](int i) { return plant.ship().ThrustDeduction(9.0 + jitter(i), delta); }, calls);
+  const double t_hull = NanosecondsPerCall(
+      [&](int i) { return plant.ship().Terms(9.0 + jitter(i), delta).resistance_n; }, calls);
+  const std::unique_ptr<Ship> direct = BuildShip(ship);  // Holtrop-Mennen tables, no run table
+  const double t_hm = NanosecondsPerCall(
+      [&](int i) {
+        return direct->resistance->Resistance(9.0 + jitter(i), delta) +
+               direct->propulsion_factors->WakeFraction(9.0 + jitter(i), delta) +
+               direct->propulsion_factors->ThrustDeduction(9.0 + jitter(i), delta);
+      },
+      calls);
   const double t_mass = NanosecondsPerCall(
       [&](int i) { return plant.ship().SurgeInertia(delta) + jitter(i); }, calls);
   const double t_engine = NanosecondsPerCall(
@@ -98,10 +104,10 @@ int main(int argc, char** argv) {
       [&](int i) { return schedule.PlantFaults(300.0 + jitter(i)).diesel_gain_change; }, calls);
   const double t_profile = NanosecondsPerCall(
       [&](int i) { return scenario.external_force_n.Evaluate(300.0 + jitter(i)); }, calls);
-  std::printf("per call [ns]: plant Derivative %.1f = propeller %.1f + resistance %.1f + "
-              "wake %.1f + thrust deduction %.1f + surge inertia %.1f + engine %.1f + shaft %.1f; "
-              "per stage also faults %.1f + T_ext profile %.1f\n",
-              t_rhs, t_prop, t_res, t_w, t_t, t_mass, t_engine, t_shaft, t_faults, t_profile);
+  std::printf("per call [ns]: plant Derivative %.1f = propeller %.1f + hull R, w, t (run table) "
+              "%.1f + surge inertia %.1f + engine %.1f + shaft %.1f; per stage also faults %.1f + "
+              "T_ext profile %.1f. (R, w, t from the Holtrop-Mennen tables directly: %.1f)\n",
+              t_rhs, t_prop, t_hull, t_mass, t_engine, t_shaft, t_faults, t_profile, t_hm);
   std::printf("RK4 step = 4 stages: about %.0f ns of right-hand side per step, %.0f steps per "
               "simulated second\n",
               4.0 * (t_rhs + t_faults + t_profile), 1.0 / scenario.step_s);

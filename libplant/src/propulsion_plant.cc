@@ -37,14 +37,18 @@ void PropulsionPlant::Derivative(const PlantState& x, const PlantInput& input,
   const double n = x[kShaftSpeedState];
   const double q_eng = x[kEngineTorqueState];
   const double u = x[kShipSpeedState];
-  const PropellerForces prop = PropellerAt(n, u, pitch, input.displacement_t, faults);
+  const HullTerms hull = ship_.Terms(u, input.displacement_t);
+  // Seed eq. 12: V_a = (1 - w) U.
+  PropellerForces prop = propeller_->Evaluate(n, (1.0 - hull.wake_fraction) * u, pitch);
+  prop.thrust_n *= faults.thrust_coefficient_factor;
+  prop.torque_nm *= faults.torque_coefficient_factor;
   (*dxdt)[kPitchRatioState] =
       actuator_.PitchRate(pitch, input.pitch_control_per_s, faults.pitch_leak_rate_per_s);
   (*dxdt)[kShaftSpeedState] = shaft_.Acceleration(n, q_eng, prop.torque_nm);
   (*dxdt)[kEngineTorqueState] =
       engine_.TorqueRate(q_eng, input.fuel_index, faults.diesel_gain_change);
   (*dxdt)[kShipSpeedState] =
-      ship_.Acceleration(u, input.displacement_t, prop.thrust_n, input.external_force_n,
+      ship_.Acceleration(hull, input.displacement_t, prop.thrust_n, input.external_force_n,
                          faults.added_resistance_fraction);
 }
 

@@ -28,8 +28,10 @@ double Shaft::EngineSpeed(double shaft_speed_rps) const {
 }
 
 double Shaft::FrictionTorque(double shaft_speed_rps) const {
-  return parameters_.friction_static_nm *
-             std::tanh(shaft_speed_rps / parameters_.friction_smoothing_rps) +
+  const double x = shaft_speed_rps / parameters_.friction_smoothing_rps;
+  // tanh(x) rounds to +-1 in double precision for |x| > 20: skip the call (same result).
+  const double smooth_sign = x > 20.0 ? 1.0 : (x < -20.0 ? -1.0 : std::tanh(x));
+  return parameters_.friction_static_nm * smooth_sign +
          parameters_.friction_viscous_nm_per_rps * shaft_speed_rps;
 }
 

@@ -27,6 +27,10 @@ ShipMotion::ShipMotion(const ShipMotionParameters& parameters,
   if (!parameters_.IsValid(&error)) throw InputError("ship motion: " + error);
   if (!resistance_) throw InputError("ship motion: resistance model missing");
   if (!factors_) throw InputError("ship motion: propulsion factors missing");
+  const auto* table = dynamic_cast<const HullSpeedTable*>(resistance_.get());
+  if (table != nullptr && dynamic_cast<const HullSpeedTable*>(factors_.get()) == table) {
+    table_ = table;
+  }
   if (run_displacement_t.has_value()) {
     run_inertia_kg_ = Mass(*run_displacement_t) + AddedMass(*run_displacement_t);
     run_displacement_t_ = *run_displacement_t;
@@ -67,6 +71,26 @@ double ShipMotion::ThrustDeduction(double ship_speed_mps, double displacement_t)
 double ShipMotion::AdvanceSpeed(double ship_speed_mps, double displacement_t) const {
   // Seed eq. 12: V_a = (1 - w) U.
   return (1.0 - WakeFraction(ship_speed_mps, displacement_t)) * ship_speed_mps;
+}
+
+HullTerms ShipMotion::Terms(double ship_speed_mps, double displacement_t) const {
+  HullTerms terms;
+  if (table_ != nullptr && table_->Lookup(ship_speed_mps, displacement_t, &terms)) return terms;
+  terms.resistance_n = resistance_->Resistance(ship_speed_mps, displacement_t);
+  terms.wake_fraction = factors_->WakeFraction(ship_speed_mps, displacement_t);
+  terms.thrust_deduction = factors_->ThrustDeduction(ship_speed_mps, displacement_t);
+  return terms;
+}
+
+double ShipMotion::Acceleration(const HullTerms& terms, double displacement_t,
+                                double thrust_per_propeller_n, double external_force_n,
+                                double added_resistance_fraction) const {
+  // Seed eq. 15: (m - X_udot) du/dt = -R(u) + (1 - t) T + T_ext (R >= 0 ahead here).
+  const double force = -terms.resistance_n * (1.0 + added_resistance_fraction) +
+                       (1.0 - terms.thrust_deduction) * parameters_.propeller_count *
+                           thrust_per_propeller_n +
+                       external_force_n;
+  return force / SurgeInertia(displacement_t);
 }
 
 double ShipMotion::Acceleration(double ship_speed_mps, double displacement_t,

@@ -1,5 +1,7 @@
 #include "propsense/plant/simulator.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -265,6 +267,12 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
   const double window_start_s = static_cast<double>(steps) * h - kSteadyWindow_s;
   double window_u_min = INFINITY, window_u_max = -INFINITY;
   double window_n_min = INFINITY, window_n_max = -INFINITY;
+  auto thread_cpu_s = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double cpu_start = thread_cpu_s();
   const auto wall_start = std::chrono::steady_clock::now();
   double command = command0;
   for (long k = 0; k <= steps; ++k) {
@@ -352,9 +360,11 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
     }
   }
   const auto wall_end = std::chrono::steady_clock::now();
+  report.cpu_s = thread_cpu_s() - cpu_start;
   report.wall_s = std::chrono::duration<double>(wall_end - wall_start).count();
   report.simulated_s = static_cast<double>(steps) * h;
   report.realtime_factor = report.wall_s > 0.0 ? report.simulated_s / report.wall_s : 0.0;
+  report.cpu_realtime_factor = report.cpu_s > 0.0 ? report.simulated_s / report.cpu_s : 0.0;
 
   const double t_end = report.simulated_s;
   const PlantFaultValues end_faults = faults.PlantFaults(t_end);
@@ -419,7 +429,8 @@ std::string SimulationReport::ToText() const {
   out << "scenario " << scenario_name << " (" << mode << ", " << displacement_t << " t, seed "
       << seed << ") on " << ship_name << "\n";
   out << "  " << steps << " steps of " << step_s << " s = " << simulated_s << " s simulated in "
-      << wall_s << " s wall: realtime factor " << realtime_factor << "\n";
+      << wall_s << " s wall: realtime factor " << realtime_factor << " (per CPU second "
+      << cpu_realtime_factor << ")\n";
   auto line = [&](const char* label, const PlantOutputs& o) {
     out << "  " << label << ": ship speed " << o.ship_speed_mps << " m/s, shaft "
         << o.shaft_speed_rps * 60.0 << " rpm, P/D " << o.pitch_ratio << ", fuel index "
@@ -463,6 +474,8 @@ std::string SimulationReport::ToJson() const {
   j["simulated_s"] = simulated_s;
   j["wall_s"] = wall_s;
   j["realtime_factor"] = realtime_factor;
+  j["cpu_s"] = cpu_s;
+  j["cpu_realtime_factor"] = cpu_realtime_factor;
   j["initial"] = OutputsJson(initial);
   j["final"] = OutputsJson(final);
   j["final_steady"] = final_steady;

@@ -13,6 +13,13 @@
 
 namespace propsense::plant {
 
+// R, w and t at one speed and displacement.
+struct HullTerms {
+  double resistance_n = 0.0;
+  double wake_fraction = 0.0;
+  double thrust_deduction = 0.0;
+};
+
 class HullSpeedTable final : public ResistanceModel, public PropulsionFactors {
  public:
   // Samples the models at displacement_t on [0, max_speed_mps] with spacing speed_step_mps.
@@ -24,6 +31,24 @@ class HullSpeedTable final : public ResistanceModel, public PropulsionFactors {
   double Resistance(double ship_speed_mps, double displacement_t) const override;
   double WakeFraction(double ship_speed_mps, double displacement_t) const override;
   double ThrustDeduction(double ship_speed_mps, double displacement_t) const override;
+
+  // All three in one lookup; false (terms untouched) when the point is not tabulated (other
+  // displacement, negative speed, beyond the grid) so the caller asks the models instead.
+  bool Lookup(double ship_speed_mps, double displacement_t, HullTerms* terms) const {
+    if (displacement_t != displacement_t_ || !(ship_speed_mps >= 0.0) ||
+        !(ship_speed_mps < max_speed_)) {
+      return false;
+    }
+    const double position = ship_speed_mps * inverse_step_;
+    const std::size_t i = static_cast<std::size_t>(position);
+    const double f = position - static_cast<double>(i);
+    const Node& a = nodes_[i];
+    const Node& b = nodes_[i + 1];
+    terms->resistance_n = a.resistance_n + f * (b.resistance_n - a.resistance_n);
+    terms->wake_fraction = a.wake_fraction + f * (b.wake_fraction - a.wake_fraction);
+    terms->thrust_deduction = a.thrust_deduction + f * (b.thrust_deduction - a.thrust_deduction);
+    return true;
+  }
 
   double displacement_t() const { return displacement_t_; }
   // Largest relative difference to the wrapped models at the midpoints between nodes with

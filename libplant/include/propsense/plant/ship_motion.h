@@ -10,6 +10,7 @@
 #include <string>
 
 #include "propsense/plant/hull.h"
+#include "propsense/plant/hull_speed_table.h"
 
 namespace propsense::plant {
 
@@ -51,11 +52,19 @@ class ShipMotion {
   double Acceleration(double ship_speed_mps, double displacement_t,
                       double thrust_per_propeller_n, double external_force_n,
                       double added_resistance_fraction) const;
+  // Calm-water R, w and t together: one lookup when the models are a HullSpeedTable (one object
+  // for both) at this displacement, otherwise the three model calls.
+  HullTerms Terms(double ship_speed_mps, double displacement_t) const;
+  // Eq. 15 with the terms already evaluated (the plant's right-hand side uses this).
+  double Acceleration(const HullTerms& terms, double displacement_t,
+                      double thrust_per_propeller_n, double external_force_n,
+                      double added_resistance_fraction) const;
 
  private:
   ShipMotionParameters parameters_;
   std::shared_ptr<const ResistanceModel> resistance_;
   std::shared_ptr<const PropulsionFactors> factors_;
+  const HullSpeedTable* table_ = nullptr;  // set when both models are the same table
   double run_displacement_t_ = -1.0;  // no run displacement: never matches
   double run_inertia_kg_ = 0.0;
 };

@@ -43,6 +43,8 @@ struct SimulationReport {
   double simulated_s = 0.0;
   double wall_s = 0.0;            // the integration loop only (not building, not writing)
   double realtime_factor = 0.0;   // simulated seconds per wall second
+  double cpu_s = 0.0;             // thread CPU time of the same loop (robust on a busy machine)
+  double cpu_realtime_factor = 0.0;  // simulated seconds per CPU second
   PlantOutputs initial;           // the trimmed steady state the run starts from
   PlantOutputs final;             // true outputs at the end
   double final_ship_acceleration_mps2 = 0.0;
