@@ -2,7 +2,25 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "propsense/plant/integrator.h"
+#include "propsense/plant/ship_config.h"
 #include "test_fixtures.h"
+
+// Counts heap allocations in this test binary (plant_tests), to show the hot path has none.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace propsense::plant {
 namespace {
@@ -115,6 +133,39 @@ TEST(PropulsionPlant, OutputsAreConsistent) {
   beyond[kPitchRatioState] = 1.6;
   plant.Project(&beyond);
   EXPECT_DOUBLE_EQ(beyond[kPitchRatioState], 1.4);
+}
+
+TEST(PropulsionPlant, RightHandSideAndRk4StepAllocateNothing) {
+  // The ferry as the simulator builds it: B-series propeller, per-run hull table.
+  const ShipConfig c =
+      LoadShipConfig(std::string(PROPSENSE_SOURCE_DIR) + "/datasets/ships/ferry.json");
+  const std::unique_ptr<Ship> ship = BuildShip(c, 23500.0);
+  const PropulsionPlant& plant = ship->plant;
+  PlantState x;
+  x << 1.0, 2.0, 100e3, 9.0;
+  PlantInput input;
+  input.displacement_t = 23500.0;
+  input.fuel_index = 0.7;
+  PlantFaultValues faults;
+  faults.added_resistance_fraction = 0.1;
+  RungeKutta4<PlantState> rk4;
+  auto system = [&](const PlantState& s, double t, PlantState* d) {
+    plant.Derivative(s, input, faults, t, d);
+  };
+  const long before = g_allocations.load();
+  double checksum = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    rk4.DoStep(system, &x, 0.05 * i, 0.05);
+    plant.Project(&x);
+    checksum += plant.Outputs(x, input, faults).total_fuel_flow_kgps;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(checksum));
+  // The counter does see allocations.
+  const long probe = g_allocations.load();
+  auto text = std::make_unique<std::string>(200, 'x');
+  EXPECT_GT(g_allocations.load(), probe);
+  EXPECT_EQ(text->size(), 200u);
 }
 
 }  // namespace
