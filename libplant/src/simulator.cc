@@ -108,7 +108,13 @@ nlohmann::json OutputsJson(const PlantOutputs& o) {
 
 }  // namespace
 
-bool SimulationOptions::IsValid(std::string* /*error*/) const { return true; }
+bool SimulationOptions::IsValid(std::string* error) const {
+  if (!record_log && !log_path.empty()) {
+    if (error != nullptr) *error = "log_path: a log can only be written with record_log";
+    return false;
+  }
+  return true;
+}
 
 SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
                                    const Setpoints& setpoints, double displacement_t) {
@@ -154,6 +160,7 @@ SteadyState SteadyStateAtHandle(const Ship& ship, const ShipConfig& config, Comb
 SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
                           const SimulationOptions& options) {
   std::string error;
+  if (!options.IsValid(&error)) throw InputError("simulation options: " + error);
   if (!scenario.IsValid(&error)) throw InputError(scenario.source_file + ": " + error);
   const double h = scenario.step_s;
   const long sensor_every = StepsPerPeriod(config.periods.sensor_period_s, h, "sensor_period_s");

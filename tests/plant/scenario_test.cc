@@ -56,6 +56,7 @@ TEST(Scenario, ShippedScenariosCoverEveryFaultKind) {
   std::set<FaultKind> kinds;
   for (const auto& entry : std::filesystem::directory_iterator(
            std::string(PROPSENSE_SOURCE_DIR) + "/datasets/scenarios")) {
+    if (entry.path().extension() != ".json") continue;
     for (const FaultSpec& f : LoadScenario(entry.path().string()).faults) kinds.insert(f.kind);
   }
   for (FaultKind k : {FaultKind::kPitchSensorOffset, FaultKind::kHydraulicLeak,

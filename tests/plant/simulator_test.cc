@@ -293,6 +293,17 @@ TEST(Simulator, DisplacementOutsideTheLoadingConditionsIsRejected) {
                InputError);
 }
 
+TEST(SimulationOptions, LogPathWithoutRecordingIsRejected) {
+  SimulationOptions o;
+  o.record_log = false;
+  o.log_path = "x.csv";
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("log_path"), std::string::npos);
+  EXPECT_THROW(Simulate(Ferry(), Base(CombinatorMode::kManoeuvring, 0.5, 23500.0, 1.0), o),
+               InputError);
+}
+
 TEST(Simulator, LogHasUnitsInItsColumnNames) {
   const SimulationReport r =
       Simulate(Ferry(), Base(CombinatorMode::kManoeuvring, 0.5, 23500.0, 5.0), {});
