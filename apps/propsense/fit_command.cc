@@ -1,0 +1,162 @@
+// `propsense fit open-water|resistance|propulsion-factors|dynamics|all [--data DIR] --out FILE`:
+// identifies the conventional model's coefficients (libplant RunConventionalFit) and writes
+// them with their standard errors, data sources (file, SHA-256) and fit statistics. An existing
+// --out file is loaded first, so fitting one part keeps the others.
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "propsense/plant/conventional_model.h"
+#include "propsense/train/csv.h"
+#include "propsense/train/error.h"
+
+namespace propsense::app {
+namespace {
+
+struct FitArgs {
+  std::string target;
+  std::string data_dir;
+  std::string out;
+  std::string open_water, towing_tank, sea_trials;
+  std::vector<std::string> manoeuvres;
+  double diameter_m = 0.0;
+  double water_density_kgpm3 = 0.0;
+  int propeller_count = 0;
+  std::string loss = "none";
+  double loss_scale = 0.0;
+  std::string criterion = "bic";
+  int max_degree = 6;
+  int degree = -1;
+  int resistance_degree = -1;
+  double nominal_displacement_t = 0.0;
+  std::string split;
+  bool no_constraints = false;
+  bool report = false;
+  bool fresh = false;
+};
+
+std::string Default(const std::string& given, const std::string& dir, const std::string& name,
+                    bool only_if_exists) {
+  if (!given.empty() || dir.empty()) return given;
+  const std::filesystem::path p = std::filesystem::path(dir) / name;
+  if (only_if_exists && !std::filesystem::exists(p)) return "";
+  return p.string();
+}
+
+int RunFit(const FitArgs& a) {
+  plant::ConventionalFitOptions o;
+  o.target = plant::FitTargetFromString(a.target);
+  const bool all = o.target == plant::FitTarget::kAll;
+  o.open_water_csv = Default(a.open_water, a.data_dir, "open_water.csv", false);
+  o.towing_tank_csv = Default(a.towing_tank, a.data_dir, "towing_tank.csv", false);
+  o.sea_trials_csv = Default(a.sea_trials, a.data_dir, "sea_trials.csv", all);
+  o.manoeuvre_csvs = a.manoeuvres;
+  if (o.manoeuvre_csvs.empty() && !a.data_dir.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(a.data_dir) / "manoeuvres";
+    if (std::filesystem::is_directory(dir)) {
+      for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() == ".csv") o.manoeuvre_csvs.push_back(entry.path().string());
+      }
+      std::sort(o.manoeuvre_csvs.begin(), o.manoeuvre_csvs.end());
+    }
+  }
+  plant::SolverOptions solver;
+  solver.loss = plant::RobustLossFromString(a.loss);
+  solver.loss_scale = a.loss_scale;
+  o.open_water.solver = o.resistance.solver = o.propulsion.solver = solver;
+  o.open_water.criterion = o.resistance.criterion = plant::DegreeCriterionFromString(a.criterion);
+  o.open_water.max_degree = a.max_degree;
+  if (a.degree >= 0) o.open_water.fixed_degree = a.degree;
+  if (a.resistance_degree >= 0) o.resistance.fixed_degree = a.resistance_degree;
+  if (a.nominal_displacement_t > 0.0) o.resistance.nominal_displacement_t = a.nominal_displacement_t;
+  o.open_water.use_split = o.resistance.use_split = o.propulsion.use_split = a.split;
+  o.open_water.enforce_constraints = !a.no_constraints;
+  o.open_water.diameter_m = a.diameter_m;
+  o.open_water.water_density_kgpm3 = a.water_density_kgpm3;
+  o.propulsion.propeller_count = a.propeller_count;
+
+  plant::ConventionalModel previous;
+  if (!a.fresh && std::filesystem::exists(a.out)) previous = plant::LoadConventionalModel(a.out);
+  const plant::ConventionalModel model = plant::RunConventionalFit(o, previous);
+  plant::SaveConventionalModel(a.out, model);
+
+  for (const auto& s : model.sources) {
+    std::cout << "data " << s.role << ": " << s.path << " (" << s.rows << " rows, sha256 "
+              << s.sha256.substr(0, 16) << "...)\n";
+  }
+  for (const auto& f : model.fits) {
+    if (a.report) {
+      std::cout << plant::FormatFitReport(f);
+    } else {
+      std::cout << "fit " << std::left << std::setw(40) << f.name << std::right << " rmse "
+                << std::setw(12) << std::setprecision(4) << f.residuals.rmse << "  max "
+                << std::setw(12) << f.residuals.max_abs << "  lag-1 " << std::setw(7)
+                << std::setprecision(3) << f.residuals.lag1_autocorrelation
+                << (f.success ? "" : "  NOT CONVERGED") << "\n";
+    }
+  }
+  if (model.hull) {
+    std::cout << "resistance law at " << train::FormatDouble(model.hull->nominal.displacement_t)
+              << " t: R(u) =";
+    for (std::size_t i = 0; i < model.hull->nominal.coefficients.size(); ++i) {
+      std::cout << (i ? " + " : " ") << train::FormatDouble(model.hull->nominal.coefficients[i])
+                << " u|u|^" << i;
+    }
+    std::cout << "\n";
+  }
+  if (model.propulsion_factors) {
+    std::cout << "propulsion factors: " << model.propulsion_factors->explanation << "\n";
+  }
+  std::cout << "wrote " << a.out << "\n";
+  return kExitOk;
+}
+
+CommandRun SetupFit(CLI::App& parent) {
+  auto args = std::make_shared<FitArgs>();
+  auto* cmd = parent.add_subcommand(
+      "fit", "Identify the conventional (benchmark) model's coefficients from test data");
+  cmd->add_option("target", args->target,
+                  "open-water | resistance | propulsion-factors | dynamics | all")
+      ->required()
+      ->check(CLI::IsMember({"open-water", "resistance", "propulsion-factors", "dynamics", "all"}));
+  cmd->add_option("--data", args->data_dir,
+                  "dataset folder: open_water.csv, towing_tank.csv, sea_trials.csv, manoeuvres/");
+  cmd->add_option("--out", args->out, "conventional model file (JSON), e.g. models/conventional.json")
+      ->required();
+  cmd->add_option("--open-water", args->open_water, "open-water CSV (overrides --data)");
+  cmd->add_option("--towing-tank", args->towing_tank, "towing-tank CSV (overrides --data)");
+  cmd->add_option("--sea-trials", args->sea_trials, "sea-trials CSV (overrides --data)");
+  cmd->add_option("--manoeuvre", args->manoeuvres, "manoeuvre CSV files (overrides --data)");
+  cmd->add_option("--diameter-m", args->diameter_m, "propeller diameter [m] (open-water: required)");
+  cmd->add_option("--water-density-kgpm3", args->water_density_kgpm3,
+                  "water density [kg/m^3] (open-water: required)");
+  cmd->add_option("--propeller-count", args->propeller_count,
+                  "number of propellers (propulsion-factors: required)");
+  cmd->add_option("--loss", args->loss, "robust loss: none | huber | cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  cmd->add_option("--loss-scale", args->loss_scale, "robust loss scale (0 = automatic, MAD)");
+  cmd->add_option("--criterion", args->criterion, "degree selection: bic | aicc | loo")
+      ->check(CLI::IsMember({"bic", "aicc", "loo"}));
+  cmd->add_option("--max-degree", args->max_degree, "largest K_T(J), K_Q(J) degree tried");
+  cmd->add_option("--degree", args->degree, "fixed K_T(J), K_Q(J) degree (skip selection)");
+  cmd->add_option("--resistance-degree", args->resistance_degree,
+                  "fixed N of R(u) = sum_{i<=N} c_i u|u|^i (skip selection)");
+  cmd->add_option("--nominal-displacement-t", args->nominal_displacement_t,
+                  "nominal condition of the resistance law (default: heaviest in the data)");
+  cmd->add_option("--split", args->split, "use only rows whose split column equals this");
+  cmd->add_flag("--no-constraints", args->no_constraints,
+                "do not enforce dK_T/dJ <= 0, K_Q > 0, eta0 < 1");
+  cmd->add_flag("--report", args->report, "print the full report of every fit");
+  cmd->add_flag("--fresh", args->fresh, "ignore an existing --out file instead of updating it");
+  return [args, cmd]() -> int {
+    if (!cmd->parsed()) return kExitBadInput;
+    return RunFit(*args);
+  };
+}
+
+}  // namespace
+PROPSENSE_REGISTER_COMMAND("fit", SetupFit);
+}  // namespace propsense::app

@@ -1,0 +1,116 @@
+// `propsense fit`: runs the built binary on synthetic dataset files.
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "propsense/plant/conventional_model.h"
+#include "propsense/train/atomic_file.h"
+#include "propsense/train/csv.h"
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result RunCli(const std::string& args) {
+  const std::string command = std::string(PROPSENSE_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::filesystem::path MakeDataDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("propsense_fit_cmd_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Eigen::MatrixXd ow(50, 5);
+  int r = 0;
+  for (double p : {0.6, 0.8, 1.0, 1.2, 1.4}) {
+    for (int k = 0; k < 10; ++k) {
+      const double j = 0.7 * p * k / 9.0;
+      const double kt = 0.02 + 0.42 * p - (0.28 - 0.04 * p) * j - 0.08 * j * j;
+      const double kq = 0.004 + 0.045 * p * p - (0.01 + 0.02 * p) * j;
+      ow.row(r++) << p, j, kt, kq, j * kt / (2.0 * 3.14159265358979 * kq);
+    }
+  }
+  propsense::train::WriteCsv((dir / "open_water.csv").string(),
+                             propsense::train::Table({"pitch_ratio", "advance_ratio", "kt", "kq", "eta0"}, ow));
+  Eigen::MatrixXd tt(20, 3);
+  for (int k = 0; k < 20; ++k) {
+    const double u = 1.0 + 9.0 * (k % 10) / 9.0;
+    tt.row(k) << (k < 10 ? 16500.0 : 23500.0), u, 2000.0 * u + 7000.0 * u * u;
+  }
+  propsense::train::WriteCsv((dir / "towing_tank.csv").string(),
+                             propsense::train::Table({"displacement_t", "ship_speed_mps", "hull_resistance_n"}, tt));
+  return dir;
+}
+
+TEST(FitCommand, FitsOpenWaterAndResistanceIntoOneModelFile) {
+  const auto dir = MakeDataDir("all");
+  const std::string out = (dir / "conventional.json").string();
+  const Result r = RunCli("fit all --data " + dir.string() + " --out " + out +
+                       " --diameter-m 5 --water-density-kgpm3 1025 --resistance-degree 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("open_water.kt_surface"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wrote " + out), std::string::npos);
+  const propsense::plant::ConventionalModel m = propsense::plant::LoadConventionalModel(out);
+  ASSERT_TRUE(m.hull.has_value());
+  EXPECT_NEAR(m.hull->nominal.coefficients[1], 7000.0, 1e-4);
+  EXPECT_NEAR(m.hull->nominal.coefficients[0], 2000.0, 1e-4);
+  ASSERT_TRUE(m.propeller.has_value());
+  EXPECT_EQ(m.sources.size(), 2u);
+  EXPECT_EQ(m.sources[0].sha256,
+            propsense::plant::Sha256Hex(propsense::ReadFileToString((dir / "open_water.csv").string())));
+}
+
+TEST(FitCommand, UpdatingOneSectionKeepsTheOthersInTheFile) {
+  const auto dir = MakeDataDir("update");
+  const std::string out = (dir / "conventional.json").string();
+  ASSERT_EQ(RunCli("fit open-water --data " + dir.string() + " --out " + out +
+                " --diameter-m 5 --water-density-kgpm3 1025").exit_code, 0);
+  const Result r = RunCli("fit resistance --data " + dir.string() + " --out " + out + " --loss huber");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const propsense::plant::ConventionalModel m = propsense::plant::LoadConventionalModel(out);
+  EXPECT_TRUE(m.propeller.has_value());
+  EXPECT_TRUE(m.hull.has_value());
+}
+
+TEST(FitCommand, MissingPropellerDiameterIsABadInputNamingIt) {
+  const auto dir = MakeDataDir("nodiameter");
+  const Result r = RunCli("fit open-water --data " + dir.string() + " --out " +
+                       (dir / "m.json").string() + " --water-density-kgpm3 1025");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("diameter_m"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
+TEST(FitCommand, MissingColumnIsABadInputNamingFileAndColumn) {
+  const auto dir = MakeDataDir("badcolumn");
+  propsense::WriteFileAtomically((dir / "towing_tank.csv").string(),
+                                 "displacement_t,ship_speed_mps\n23500,5\n");
+  const Result r = RunCli("fit resistance --data " + dir.string() + " --out " + (dir / "m.json").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("hull_resistance_n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("towing_tank.csv"), std::string::npos) << r.output;
+}
+
+TEST(FitCommand, UnknownTargetIsRejected) {
+  const Result r = RunCli("fit everything --out /tmp/propsense_fit_cmd_unused.json");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
