@@ -10,6 +10,7 @@
 // where sigma^2 = sum(r^2) / (m - p) for plain least squares and (1.4826 MAD(r))^2 for robust
 // losses (J is then the loss-corrected Jacobian Ceres uses). Residual statistics are in the
 // units of the fitted quantity.
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +18,11 @@
 
 #include <Eigen/Core>
 
+#include "propsense/plant/diesel_engine.h"
+#include "propsense/plant/hull.h"
+#include "propsense/plant/open_water.h"
+#include "propsense/plant/shaft.h"
+#include "propsense/plant/ship_motion.h"
 #include "propsense/train/table.h"
 
 namespace propsense::plant {
@@ -241,5 +247,63 @@ struct PropulsionFactorFitResult {
 
 PropulsionFactorFitResult FitPropulsionFactors(const train::Table& sea_trials,
                                                const PropulsionFactorFitOptions& options);
+
+// ---- 3. Dynamics by output error -------------------------------------------------------------
+// Each component ODE of the plant (plant-sim's DieselEngine, Shaft, ShipMotion right-hand sides)
+// is integrated (RK4 at the sample times) inside the Ceres cost, driven by the MEASURED inputs
+// of each manoeuvre, and its simulated output is compared with the measured output:
+//   diesel (seed eq. 8):  input fuel index Y, output Q_eng = shaft torque / gear ratio;
+//                         parameters K_y [N m], tau_c [s] (+ Q_eng(0) per manoeuvre);
+//   shaft (seed eq. 9):   inputs Q_eng (measured), ship speed, pitch; output shaft speed;
+//                         parameters inertia I, friction Q_c, c_v (+ n(0) per manoeuvre);
+//   surge (seed eq. 15):  inputs shaft speed, pitch, external force; output ship speed;
+//                         parameter the added-mass coefficient of ShipMotion, reported as the
+//                         surge mass m - X_udot at the manoeuvre's displacement (+ u(0)).
+// The sub-fits are independent: each uses measured signals as its inputs.
+enum class InputInterpolation { kLinear, kZeroOrderHold };
+
+struct DynamicsFitOptions {
+  SolverOptions solver;
+  // Channels (the simulate log of plant-sim): measured signals and the run's displacement.
+  std::string time_column = "time_s";
+  std::string fuel_index_column = "meas_fuel_index";
+  std::string shaft_torque_column = "meas_shaft_torque_nm";  // i Q_eng on the propeller shaft
+  std::string shaft_speed_column = "meas_shaft_speed_rps";
+  std::string pitch_column = "meas_pitch_ratio";
+  std::string ship_speed_column = "meas_ship_speed_mps";
+  std::string displacement_column = "displacement_t";
+  std::string external_force_column = "external_force_n";  // optional: absent = no force
+  InputInterpolation interpolation = InputInterpolation::kLinear;
+  int substeps = 1;  // RK4 steps per sample interval
+  bool fit_diesel = true, fit_shaft = true, fit_surge = true;
+  bool fit_friction = true;  // false: Q_c, c_v held at the shaft template's values
+  // Component templates: every physical parameter that is not fitted comes from here (rated
+  // power and speed, gear ratio, friction smoothing, hull length, density, propeller count);
+  // the fitted fields are the starting point. All required.
+  DieselEngineParameters engine;
+  ShaftParameters shaft;
+  ShipMotionParameters ship;
+  std::shared_ptr<const PropellerModel> propeller;           // required for shaft and surge
+  std::shared_ptr<const ResistanceModel> resistance;         // required for surge
+  std::shared_ptr<const PropulsionFactors> propulsion_factors;  // required for shaft and surge
+  bool IsValid(std::string* error) const;
+};
+
+struct DynamicsFitResult {
+  double diesel_gain_nm = 0.0, diesel_gain_nm_se = 0.0;
+  double diesel_time_constant_s = 0.0, diesel_time_constant_s_se = 0.0;
+  double shaft_inertia_kgm2 = 0.0, shaft_inertia_kgm2_se = 0.0;
+  double friction_static_nm = 0.0, friction_static_nm_se = 0.0;
+  double friction_viscous_nm_per_rps = 0.0, friction_viscous_nm_per_rps_se = 0.0;
+  double added_mass_coefficient = 0.0, added_mass_coefficient_se = 0.0;
+  double surge_mass_kg = 0.0, surge_mass_kg_se = 0.0;  // m - X_udot at surge_displacement_t
+  double surge_displacement_t = 0.0;
+  std::vector<FitSummary> summaries;  // "dynamics.diesel", "dynamics.shaft", "dynamics.surge"
+};
+
+// Throws InputError naming a missing column, a non-finite value, non-increasing time, or too
+// few samples.
+DynamicsFitResult FitDynamics(const std::vector<train::Table>& manoeuvres,
+                              const DynamicsFitOptions& options);
 
 }  // namespace propsense::plant
