@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "propsense/plant/conventional_model.h"
+#include "propsense/plant/ship_config.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
 
@@ -22,6 +23,9 @@ struct FitArgs {
   std::string out;
   std::string open_water, towing_tank, sea_trials;
   std::vector<std::string> manoeuvres;
+  std::string ship;
+  std::string interpolation = "linear";
+  int substeps = 1;
   double diameter_m = 0.0;
   double water_density_kgpm3 = 0.0;
   int propeller_count = 0;
@@ -77,6 +81,30 @@ int RunFit(const FitArgs& a) {
   o.open_water.diameter_m = a.diameter_m;
   o.open_water.water_density_kgpm3 = a.water_density_kgpm3;
   o.propulsion.propeller_count = a.propeller_count;
+  o.dynamics.solver = solver;
+  o.dynamics.substeps = a.substeps;
+  o.dynamics.interpolation = a.interpolation == "hold" ? plant::InputInterpolation::kZeroOrderHold
+                                                       : plant::InputInterpolation::kLinear;
+  if (!a.ship.empty()) {
+    // The ship configuration supplies what the data cannot: propeller diameter, water
+    // density, propeller count (unless given), and the component templates of the dynamics fit.
+    const plant::ShipConfig config = plant::LoadShipConfig(a.ship);
+    if (o.open_water.diameter_m == 0.0) {
+      o.open_water.diameter_m = config.propeller_kind == plant::PropellerModelKind::kBSeries
+                                    ? config.b_series.diameter_m
+                                    : config.bilinear.diameter_m;
+    }
+    if (o.open_water.water_density_kgpm3 == 0.0) {
+      o.open_water.water_density_kgpm3 = config.hull.water_density_kgpm3;
+    }
+    if (o.propulsion.propeller_count == 0) {
+      o.propulsion.propeller_count = config.ship_motion.propeller_count;
+    }
+    o.dynamics.engine = config.engine;
+    o.dynamics.shaft = config.shaft;
+    o.dynamics.ship = config.ship_motion;
+    o.dynamics.propulsion_factors = plant::BuildShip(config)->propulsion_factors;
+  }
 
   plant::ConventionalModel previous;
   if (!a.fresh && std::filesystem::exists(a.out)) previous = plant::LoadConventionalModel(a.out);
@@ -107,6 +135,13 @@ int RunFit(const FitArgs& a) {
     }
     std::cout << "\n";
   }
+  if (model.dynamics) {
+    const plant::ConventionalDynamics& d = *model.dynamics;
+    std::cout << "dynamics: K_y " << train::FormatDouble(d.diesel_gain_nm) << " N m, tau_c "
+              << train::FormatDouble(d.diesel_time_constant_s) << " s, I "
+              << train::FormatDouble(d.shaft_inertia_kgm2) << " kg m^2, m - X_udot "
+              << train::FormatDouble(d.surge_mass_kg) << " kg\n";
+  }
   if (model.propulsion_factors) {
     std::cout << "propulsion factors: " << model.propulsion_factors->explanation << "\n";
   }
@@ -130,6 +165,13 @@ CommandRun SetupFit(CLI::App& parent) {
   cmd->add_option("--towing-tank", args->towing_tank, "towing-tank CSV (overrides --data)");
   cmd->add_option("--sea-trials", args->sea_trials, "sea-trials CSV (overrides --data)");
   cmd->add_option("--manoeuvre", args->manoeuvres, "manoeuvre CSV files (overrides --data)");
+  cmd->add_option("--ship", args->ship,
+                  "ship configuration (JSON): diameter, density, propeller count and the "
+                  "component templates of the dynamics fit");
+  cmd->add_option("--interpolation", args->interpolation,
+                  "dynamics: measured inputs between samples: linear | hold")
+      ->check(CLI::IsMember({"linear", "hold"}));
+  cmd->add_option("--substeps", args->substeps, "dynamics: RK4 steps per sample interval");
   cmd->add_option("--diameter-m", args->diameter_m, "propeller diameter [m] (open-water: required)");
   cmd->add_option("--water-density-kgpm3", args->water_density_kgpm3,
                   "water density [kg/m^3] (open-water: required)");

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <memory>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -695,6 +696,52 @@ void FitPropulsionSection(const ConventionalFitOptions& options, ConventionalMod
   model->fits.push_back(r.summary);
 }
 
+void FitDynamicsSection(const ConventionalFitOptions& options, ConventionalModel* model) {
+  if (!model->propeller || !model->hull) {
+    throw InputError("dynamics fit needs the propeller and hull sections of the conventional "
+                     "model: fit open-water and resistance first (same run or the --out file)");
+  }
+  Forget(model, "manoeuvre", "dynamics.");
+  std::vector<train::Table> manoeuvres;
+  for (const std::string& path : options.manoeuvre_csvs) {
+    manoeuvres.push_back(ReadData(path, "manoeuvre", model, {}));
+  }
+  DynamicsFitOptions o = options.dynamics;
+  o.propeller = std::make_shared<BilinearPropeller>(ToBilinearCoefficients(*model));
+  o.resistance = std::make_shared<ConventionalResistance>(ToConventionalResistanceLaw(*model));
+  std::string factors_note;
+  if (model->propulsion_factors && model->propulsion_factors->wake_fraction_determined &&
+      model->propulsion_factors->thrust_deduction_determined) {
+    o.propulsion_factors = std::make_shared<FixedPropulsionFactors>(
+        model->propulsion_factors->wake_fraction, model->propulsion_factors->thrust_deduction);
+    factors_note = "w, t from the fitted propulsion factors";
+  } else if (o.propulsion_factors) {
+    factors_note = "w, t from the given propulsion-factor model (not fitted from sea trials)";
+  } else {
+    throw InputError("dynamics fit needs the wake fraction and thrust deduction: fit them from "
+                     "sea trials or give a ship configuration");
+  }
+  const DynamicsFitResult r = FitDynamics(manoeuvres, o);
+  ConventionalDynamics d;
+  d.diesel_gain_nm = r.diesel_gain_nm;
+  d.diesel_gain_nm_se = r.diesel_gain_nm_se;
+  d.diesel_time_constant_s = r.diesel_time_constant_s;
+  d.diesel_time_constant_s_se = r.diesel_time_constant_s_se;
+  d.shaft_inertia_kgm2 = r.shaft_inertia_kgm2;
+  d.shaft_inertia_kgm2_se = r.shaft_inertia_kgm2_se;
+  d.friction_static_nm = r.friction_static_nm;
+  d.friction_static_nm_se = r.friction_static_nm_se;
+  d.friction_viscous_nm_per_rps = r.friction_viscous_nm_per_rps;
+  d.friction_viscous_nm_per_rps_se = r.friction_viscous_nm_per_rps_se;
+  d.surge_mass_kg = r.surge_mass_kg;
+  d.surge_mass_kg_se = r.surge_mass_kg_se;
+  model->dynamics = d;
+  for (FitSummary s : r.summaries) {
+    s.notes.push_back(factors_note);
+    model->fits.push_back(std::move(s));
+  }
+}
+
 }  // namespace
 
 ConventionalModel RunConventionalFit(const ConventionalFitOptions& options,
@@ -711,7 +758,7 @@ ConventionalModel RunConventionalFit(const ConventionalFitOptions& options,
     FitPropulsionSection(options, &model);
   }
   if (t == FitTarget::kDynamics || (all && !options.manoeuvre_csvs.empty())) {
-    throw InputError("fit dynamics: the output-error dynamics fit is not available in this build");
+    FitDynamicsSection(options, &model);
   }
   return model;
 }

@@ -9,9 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "propsense/plant/hull.h"
+#include "propsense/plant/integrator.h"
+#include "propsense/plant/propulsion_plant.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
+#include "test_fixtures.h"
 
 namespace propsense::plant {
 namespace {
@@ -183,6 +186,75 @@ TEST(ConventionalModel, ConvertsToTheBenchmarkComponents) {
   EXPECT_EQ(b.torque_nva, fitted.propeller->torque_nva);
   EXPECT_DOUBLE_EQ(b.min_pitch_ratio, 0.6);
   EXPECT_DOUBLE_EQ(b.max_pitch_ratio, 1.4);
+}
+
+// A 60 s manoeuvre of a plant built from the FITTED conventional propeller and resistance law
+// with the test ferry's engine, shaft and hull mass, in the simulate-log layout.
+void WriteManoeuvre(const ConventionalModel& m, const std::string& path) {
+  const auto factors = std::make_shared<FixedPropulsionFactors>(0.133, 0.144);
+  const PropulsionPlant plant(
+      PitchActuator(testing::FerryActuator()), DieselEngine(testing::FerryEngine()),
+      Shaft(testing::FerryShaft()),
+      ShipMotion(testing::FerryMotion(),
+                 std::make_shared<ConventionalResistance>(ToConventionalResistanceLaw(m)), factors),
+      std::make_shared<BilinearPropeller>(ToBilinearCoefficients(m)));
+  auto fuel = [](double t) { return 0.62 + 0.08 * std::sin(0.157 * t) + 0.03 * std::sin(6.9 * t); };
+  auto pitch_ref = [](double t) { return 1.0 + 0.15 * std::sin(0.105 * t) + 0.03 * std::sin(0.9 * t); };
+  PlantState x;
+  x << 1.0, 1.8, plant.engine().torque_gain_nm() * fuel(0.0), 7.5;
+  RungeKutta4<PlantState> stepper;
+  Eigen::MatrixXd v(3001, 7);
+  double t = 0.0;
+  for (int k = 0; k <= 3000; ++k) {
+    v.row(k) << t, fuel(t), plant.shaft().ShaftTorque(x[kEngineTorqueState]), x[kShaftSpeedState],
+        x[kPitchRatioState], x[kShipSpeedState], 23500.0;
+    for (int s = 0; s < 4; ++s) {
+      stepper.DoStep(
+          [&](const PlantState& y, double time, PlantState* dydt) {
+            PlantInput input;
+            input.fuel_index = fuel(time);
+            input.pitch_control_per_s = pitch_ref(time) - y[kPitchRatioState];
+            input.displacement_t = 23500.0;
+            plant.Derivative(y, input, PlantFaultValues{}, time, dydt);
+          },
+          &x, t, 0.005);
+      t += 0.005;
+    }
+  }
+  train::WriteCsv(path, train::Table({"time_s", "meas_fuel_index", "meas_shaft_torque_nm",
+                                      "meas_shaft_speed_rps", "meas_pitch_ratio",
+                                      "meas_ship_speed_mps", "displacement_t"},
+                                     v));
+}
+
+TEST(RunConventionalFit, DynamicsSectionIdentifiesTheEngineShaftAndSurgeMassOnTheFittedModel) {
+  const auto dir = TempDir("dynamics");
+  WriteData(dir);
+  const ConventionalModel statics = RunConventionalFit(Options(dir));
+  const std::string manoeuvre = (dir / "manoeuvre.csv").string();
+  WriteManoeuvre(statics, manoeuvre);
+  ConventionalFitOptions o = Options(dir);
+  o.target = FitTarget::kDynamics;
+  o.manoeuvre_csvs = {manoeuvre};
+  o.dynamics.engine = testing::FerryEngine();
+  o.dynamics.engine.max_fuel_torque_fraction = 0.9;
+  o.dynamics.shaft = testing::FerryShaft();
+  o.dynamics.shaft.inertia_kgm2 = 60000.0;
+  o.dynamics.ship = testing::FerryMotion();
+  o.dynamics.ship.added_mass_coefficient = 1.5;
+  o.dynamics.propulsion_factors = std::make_shared<FixedPropulsionFactors>(0.133, 0.144);
+  const ConventionalModel m = RunConventionalFit(o, statics);
+  ASSERT_TRUE(m.dynamics.has_value());
+  const ShipMotion truth = testing::FerryShipMotion();
+  EXPECT_NEAR(m.dynamics->diesel_gain_nm / DieselEngine(testing::FerryEngine()).torque_gain_nm(), 1.0, 0.01);
+  EXPECT_NEAR(m.dynamics->diesel_time_constant_s / 0.12, 1.0, 0.01);
+  EXPECT_NEAR(m.dynamics->shaft_inertia_kgm2 / 80000.0, 1.0, 0.01);
+  EXPECT_NEAR(m.dynamics->surge_mass_kg / (truth.Mass(23500.0) + truth.AddedMass(23500.0)), 1.0, 0.01);
+  EXPECT_EQ(m.sources.back().role, "manoeuvre");
+  EXPECT_TRUE(m.propeller.has_value());  // kept from the previous model
+  // Round trip with the dynamics section.
+  const ConventionalModel back = ConventionalModelFromJson(ConventionalModelToJson(m), "m.json");
+  EXPECT_EQ(back.dynamics->shaft_inertia_kgm2, m.dynamics->shaft_inertia_kgm2);
 }
 
 TEST(RunConventionalFit, MissingInputFileForTheTargetIsNamed) {

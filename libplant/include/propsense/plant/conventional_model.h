@@ -109,6 +109,11 @@ struct ConventionalFitOptions {
   OpenWaterFitOptions open_water;            // diameter and density required
   ResistanceFitOptions resistance;
   PropulsionFactorFitOptions propulsion;     // surface, D, rho from the open-water section
+  // Dynamics: solver, channels and the component templates (engine, shaft, ship). The
+  // propeller and resistance are the conventional ones of the model (its propeller and hull
+  // sections); w and t come from its propulsion_factors section when both were determined,
+  // else from dynamics.propulsion_factors (e.g. the ship configuration's), else an error.
+  DynamicsFitOptions dynamics;
   bool IsValid(std::string* error) const;    // names a missing input file for the target
 };
 
