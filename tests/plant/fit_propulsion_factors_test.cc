@@ -1,5 +1,6 @@
 // Wake fraction and thrust deduction from synthetic sea trials (sea_trials.csv layout).
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,34 @@ TEST(FitPropulsionFactors, NoisyTrialsGiveFactorsWithinThreeStandardErrors) {
   EXPECT_LT(std::abs(r.thrust_deduction - kT), 3.0 * r.thrust_deduction_se);
   EXPECT_TRUE(r.wake_fraction_determined);
   EXPECT_TRUE(r.thrust_deduction_determined);
+}
+
+TEST(FitPropulsionFactors, ReportedStandardErrorsMatchTheSpreadOverFiftyNoiseSeeds) {
+  // A nonlinear problem (w enters through K_T(J(w))): the covariance is a linearisation.
+  TrialOptions o;
+  o.resistance_noise_n = 5000.0;
+  o.thrust_noise_n = 5000.0;
+  const int seeds = 50;
+  Eigen::MatrixXd estimates(2, seeds), reported(2, seeds);
+  for (int s = 0; s < seeds; ++s) {
+    const PropulsionFactorFitResult r =
+        FitPropulsionFactors(MakeTrials(o, 500 + static_cast<std::uint64_t>(s), 20), Options());
+    estimates(0, s) = r.wake_fraction;
+    estimates(1, s) = r.thrust_deduction;
+    reported(0, s) = r.wake_fraction_se;
+    reported(1, s) = r.thrust_deduction_se;
+  }
+  const double truth[2] = {kW, kT};
+  for (int i = 0; i < 2; ++i) {
+    const double mean = estimates.row(i).mean();
+    const double spread = std::sqrt((estimates.row(i).array() - mean).square().sum() / (seeds - 1.0));
+    const double mean_se = reported.row(i).mean();
+    std::cout << "[propulsion factors 50 seeds] " << (i == 0 ? "w" : "t") << ": true " << truth[i]
+              << ", mean estimate " << mean << ", spread " << spread << ", mean reported SE "
+              << mean_se << ", ratio " << mean_se / spread << "\n";
+    EXPECT_NEAR(mean_se / spread, 1.0, 0.30);
+    EXPECT_LT(std::abs(mean - truth[i]), 3.0 * spread / std::sqrt(seeds));
+  }
 }
 
 TEST(FitPropulsionFactors, TrialsWithExternalForceAreLeftOut) {
