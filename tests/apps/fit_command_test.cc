@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "propsense/plant/conventional_model.h"
+#include "propsense/plant/diesel_engine.h"
+#include "propsense/plant/ship_config.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/csv.h"
 
@@ -106,6 +108,32 @@ TEST(FitCommand, MissingColumnIsABadInputNamingFileAndColumn) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("hull_resistance_n"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("towing_tank.csv"), std::string::npos) << r.output;
+}
+
+TEST(FitCommand, DynamicsFromASimulateLogOfTheFerryRecoversItsDieselGain) {
+  // The simulate command (plant-sim) writes the manoeuvre; the diesel sub-fit depends only on
+  // the measured fuel index and shaft torque, so it must find the ferry's own K_y.
+  const auto dir = MakeDataDir("dynamics");
+  const std::string ship = std::string(PROPSENSE_SOURCE_DIR) + "/datasets/ships/ferry.json";
+  propsense::WriteFileAtomically((dir / "scenario.json").string(), R"({
+  "name": "fit_check", "description": "handle steps, fine log", "mode": "economy",
+  "command": {"initial": 0.6, "events": [{"time_s": 20.0, "value": 0.9, "ramp_s": 10.0}]},
+  "displacement_t": 23500.0, "external_force_n": {"initial": 0.0, "events": []},
+  "faults": [], "seed": 4, "duration_s": 90.0, "step_s": 0.05, "log_period_s": 0.05})");
+  std::filesystem::create_directories(dir / "manoeuvres");
+  const Result sim = RunCli("simulate --ship " + ship + " --scenario " + (dir / "scenario.json").string() +
+                            " --out " + (dir / "manoeuvres" / "m1.csv").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string out = (dir / "conventional.json").string();
+  ASSERT_EQ(RunCli("fit all --data " + dir.string() + " --ship " + ship + " --out " + out +
+                   " --resistance-degree 1 --interpolation hold").exit_code, 0);
+  const propsense::plant::ConventionalModel m = propsense::plant::LoadConventionalModel(out);
+  ASSERT_TRUE(m.dynamics.has_value());
+  const propsense::plant::ShipConfig config = propsense::plant::LoadShipConfig(ship);
+  const double truth = propsense::plant::DieselEngine(config.engine).torque_gain_nm();
+  EXPECT_NEAR(m.dynamics->diesel_gain_nm / truth, 1.0, 0.01);
+  EXPECT_EQ(m.sources.back().role, "manoeuvre");
+  EXPECT_DOUBLE_EQ(m.propeller->diameter_m, config.b_series.diameter_m);  // from --ship
 }
 
 TEST(FitCommand, UnknownTargetIsRejected) {
