@@ -447,6 +447,23 @@ FitSummary SolveFit(ResidualModel& model, const std::string& name,
   summary.initial_cost = run.initial_cost;
   summary.final_cost = run.final_cost;
   summary.parameters = *x;
+  for (int k = 0; k < p; ++k) {
+    const std::string label = static_cast<std::size_t>(k) < parameter_names.size()
+                                  ? parameter_names[static_cast<std::size_t>(k)]
+                                  : std::to_string(k);
+    const double tol = 1e-9 * std::max(1.0, std::abs((*x)[k]));
+    if (bounds.lower.size() == p && std::isfinite(bounds.lower[k]) &&
+        (*x)[k] - bounds.lower[k] <= tol) {
+      summary.notes.push_back("parameter " + label + " ended at its lower bound " +
+                              FormatNumber(bounds.lower[k]) +
+                              " (the data push it outside its physical range)");
+    }
+    if (bounds.upper.size() == p && std::isfinite(bounds.upper[k]) &&
+        bounds.upper[k] - (*x)[k] <= tol) {
+      summary.notes.push_back("parameter " + label + " ended at its upper bound " +
+                              FormatNumber(bounds.upper[k]));
+    }
+  }
 
   const Eigen::VectorXd r = ResidualsAt(model, *x);
   summary.residuals = ComputeResidualStatistics(r);

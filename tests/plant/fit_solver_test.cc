@@ -107,9 +107,12 @@ TEST(SolveFit, RespectsParameterBounds) {
   bounds.lower = Eigen::VectorXd::Constant(3, -1e30);
   bounds.upper = Eigen::VectorXd::Constant(3, 1e30);
   bounds.upper[1] = 0.5;  // the truth 0.8 is outside
-  SolveFit(model, "decay", {"a", "b", "c"}, &p, SolverOptions(), bounds);
+  const FitSummary s = SolveFit(model, "decay", {"a", "b", "c"}, &p, SolverOptions(), bounds);
   EXPECT_LE(p[1], 0.5 + 1e-12);
   EXPECT_NEAR(p[1], 0.5, 1e-6);  // the bound is active
+  bool noted = false;
+  for (const auto& note : s.notes) noted |= note.find("parameter b ended at its upper bound") != std::string::npos;
+  EXPECT_TRUE(noted);
 }
 
 TEST(SolveFit, CeresMatchesClosedFormLinearLeastSquares) {
