@@ -1,6 +1,7 @@
 // Open-water fits on synthetic data from known coefficients (open_water.csv layout).
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <random>
 
 #include <Eigen/QR>
@@ -127,6 +128,31 @@ TEST(FitOpenWater, NoisySurfaceCoefficientsLieWithinThreeStandardErrors) {
         << s.parameter_names[static_cast<std::size_t>(k)];
   }
   EXPECT_NEAR(s.residuals.rmse, 1e-3, 2e-4);  // the noise level
+}
+
+TEST(FitOpenWater, ReportedStandardErrorsMatchTheSpreadOverFiftyNoiseSeeds) {
+  OpenWaterFitOptions o = Options();
+  o.fixed_degree = 2;
+  o.surface_fixed_degree_advance = 2;
+  o.surface_fixed_degree_pitch = 1;
+  const int seeds = 50;
+  const Eigen::Index p = 6;
+  Eigen::MatrixXd estimates(p, seeds), reported(p, seeds);
+  for (int s = 0; s < seeds; ++s) {
+    const OpenWaterFitResult r =
+        FitOpenWater(MakeOpenWater(Of(kTrueKt), Of(kTrueKq), 8, 2e-3, 100 + static_cast<std::uint64_t>(s)), o);
+    estimates.col(s) = r.kt_surface_summary.parameters;
+    reported.col(s) = r.kt_surface_summary.standard_errors;
+  }
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const double mean = estimates.row(i).mean();
+    const double spread = std::sqrt((estimates.row(i).array() - mean).square().sum() / (seeds - 1.0));
+    const double ratio = reported.row(i).mean() / spread;
+    std::cout << "[open water 50 seeds] kt surface c" << i << ": true "
+              << kTrueKt.coefficients[static_cast<std::size_t>(i)] << ", spread " << spread
+              << ", mean reported SE " << reported.row(i).mean() << ", ratio " << ratio << "\n";
+    EXPECT_NEAR(ratio, 1.0, 0.30) << "c" << i;
+  }
 }
 
 TEST(FitOpenWater, BilinearCoefficientsFollowDomainSection1) {
