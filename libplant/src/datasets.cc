@@ -46,12 +46,24 @@ std::uint64_t FileStreamSeed(std::uint64_t seed, std::string_view file_name) {
   return SplitMix64(SplitMix64(seed) ^ Fnv1a(file_name));
 }
 
-// Seeded measurement noise of one file.
+// Seeded measurement noise of one file (normal deviates from SensorBank::StandardNormalPair,
+// platform independent).
 class NoiseStream {
  public:
   explicit NoiseStream(std::uint64_t seed) : engine_(seed) {}
   double Measure(const MeasurementNoise& noise, double true_value) {
-    return true_value + noise.Sigma(true_value) * SensorBank::StandardNormal(&engine_);
+    return true_value + noise.Sigma(true_value) * Normal();
+  }
+  // Standard normal deviates, both values of each Box-Muller pair in order.
+  double Normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double first = 0.0;
+    SensorBank::StandardNormalPair(&engine_, &first, &spare_);
+    has_spare_ = true;
+    return first;
   }
   // Uniform in [lo, hi) from the top 53 bits of one word (platform independent).
   double Uniform(double lo, double hi) {
@@ -62,6 +74,8 @@ class NoiseStream {
 
  private:
   std::mt19937_64 engine_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 // Row-wise builder of a numeric table.
@@ -506,7 +520,7 @@ DatasetOptions::DatasetOptions() {
   for (double u : Grid(7.25, 11.0, 0.25)) towing_tank.speeds_mps.push_back(u);
   open_water.pitch_ratios = Grid(0.5, 1.4, 0.1);
   open_water.test_pitch_ratios = {0.8, 1.2};
-  sea_trials.handles = Grid(0.2, 1.0, 0.08);
+  sea_trials.handles = Grid(0.1, 1.0, 0.075);
   engine_map.speed_fractions = Grid(0.4, 1.0, 0.075);
   engine_map.speed_fractions.push_back(1.04);
   engine_map.load_fractions = Grid(0.1, 1.0, 0.1);
@@ -520,9 +534,9 @@ DatasetOptions::DatasetOptions() {
     const std::string tag = std::to_string(static_cast<int>(load.displacement_t)) + "t";
     ManoeuvreSpec step;
     step.name = "step_" + tag;
-    step.mode = CombinatorMode::kEfficiency;
+    step.mode = CombinatorMode::kSetSpeed;
     step.displacement_t = load.displacement_t;
-    step.speed_demand_mps = TimeProfile{5.0, {{30.0, 8.5, 0.0}, {450.0, 6.5, 0.0}}};
+    step.speed_demand_mps = TimeProfile{6.0, {{30.0, 9.0, 0.0}, {450.0, 7.0, 0.0}}};
     step.split = load.split;
     ManoeuvreSpec ramp;
     ramp.name = "ramp_" + tag;

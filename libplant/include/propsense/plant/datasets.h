@@ -7,7 +7,7 @@
 //
 // Determinism: every file draws its noise from its own std::mt19937_64 stream, seeded from
 // (seed, file name) by SplitMix64 / FNV-1a, and normal deviates come from
-// SensorBank::StandardNormal (platform independent), so regenerating one file, or changing the
+// SensorBank::StandardNormalPair (platform independent), so regenerating one file, or changing the
 // grid of one file, never changes another file.
 //
 // Holdout (recorded in each steady file's text column `split`): rows at the held-out
@@ -56,7 +56,7 @@ struct OpenWaterOptions {
 
 struct SeaTrialOptions {
   CombinatorMode mode = CombinatorMode::kEconomy;  // handle -> (n, P/D) curve used in the trial
-  std::vector<double> handles;                     // default 0.2 to 1.0 every 0.08
+  std::vector<double> handles;                     // default 0.1 to 1.0 every 0.075
   // Rows repeated with an adverse external force (wind, waves) per displacement, chosen at
   // random among the handles: T_ext = -f R_calm(u0), f uniform in [min, max], u0 the calm speed.
   int weather_points_per_displacement = 4;
