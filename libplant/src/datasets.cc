@@ -169,13 +169,21 @@ std::vector<std::string> CommonHeader(const ShipConfig& ship, const DatasetOptio
           "true_* columns are noise-free truth for evaluation only (see datasets/README.md)"};
 }
 
+// Magnitudes below this are physically zero in every logged unit (N, W, kg/s, rev/s, ...).
+constexpr double kFlushToZero = 1e-12;
+
 void RoundToDigits(train::Table* table, int digits) {
   if (digits <= 0) return;
   for (const std::string& name : table->numeric_column_names()) {
     Eigen::Ref<Eigen::VectorXd> col = table->MutableColumn(name);
     for (Eigen::Index i = 0; i < col.size(); ++i) {
       const double v = col[i];
-      if (v == 0.0 || !std::isfinite(v)) continue;
+      if (!std::isfinite(v)) continue;
+      // Decayed transients (e.g. engine torque 1e-138 N m after a fuel cut) are written as 0.
+      if (std::abs(v) < kFlushToZero) {
+        col[i] = 0.0;
+        continue;
+      }
       const int exponent = static_cast<int>(std::floor(std::log10(std::abs(v))));
       const double scale = std::pow(10.0, digits - 1 - exponent);
       col[i] = std::round(v * scale) / scale;
@@ -476,7 +484,7 @@ train::Table Manoeuvre(const ShipConfig& config, const DatasetOptions& options,
       " simulated by Simulate (RK4, step " + FormatNumber(o.step_s) + " s), logged every " +
       FormatNumber(o.log_period_s) + " s, values rounded to " +
       std::to_string(o.significant_digits) +
-      " significant digits; meas_* = measured channels (sensor noise of the ship file), true_* "
+      " significant digits (|value| < 1e-12 written as 0); meas_* = measured channels (sensor noise of the ship file), true_* "
       "and state_* = truth, the other columns are controller signals and true plant outputs");
   t.comments().push_back(" split: the whole series is " + spec.split);
   return t;
@@ -775,6 +783,7 @@ std::string UnitOfColumn(const std::string& name) {
   for (const char* d : kDimensionless) {
     if (base == d) return "-";
   }
+  if (base == "fault_shaft_speed_sensor_offset") return "rev/s";
   return "";
 }
 

@@ -501,6 +501,8 @@ TEST(Datasets, UnitsAreParsedFromColumnNameSuffixes) {
   EXPECT_EQ(UnitOfColumn("external_force_flag"), "flag");
   EXPECT_EQ(UnitOfColumn("true_pitch_ratio"), "-");
   EXPECT_EQ(UnitOfColumn("kt"), "-");
+  EXPECT_EQ(UnitOfColumn("fault_shaft_speed_sensor_offset"), "rev/s");
+  EXPECT_EQ(UnitOfColumn("friction_viscous_nm_per_rps"), "N m s");
   EXPECT_EQ(UnitOfColumn("mystery"), "");
 }
 
