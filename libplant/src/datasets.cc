@@ -542,7 +542,7 @@ DatasetOptions::DatasetOptions() {
     const std::string tag = std::to_string(static_cast<int>(load.displacement_t)) + "t";
     ManoeuvreSpec step;
     step.name = "step_" + tag;
-    step.mode = CombinatorMode::kSetSpeed;
+    step.mode = CombinatorMode::kEfficiency;
     step.displacement_t = load.displacement_t;
     step.speed_demand_mps = TimeProfile{6.0, {{30.0, 9.0, 0.0}, {450.0, 7.0, 0.0}}};
     step.split = load.split;
