@@ -24,16 +24,24 @@ namespace fs = std::filesystem;
 const std::string kShippedDir = std::string(PROPSENSE_SOURCE_DIR) + "/datasets";
 const std::string kShipFile = kShippedDir + "/ships/ferry.json";
 
-// Full generation with the default options, once per test binary (about 2 s).
-class GeneratedDatasets : public ::testing::Test {
+// Generation with the default options, once per test suite (ctest runs each test in its own
+// process, so the steady-only suite keeps the physics tests at about 0.1 s each; the full
+// generation with the manoeuvres takes about 1.2 s and is used by four tests).
+template <bool kWithManoeuvres>
+class GeneratedDatasetsT : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(fs::temp_directory_path() /
-                        ("propsense_datasets_test_" + std::to_string(::getpid())));
+                        ("propsense_datasets_test_" + std::to_string(::getpid()) +
+                         (kWithManoeuvres ? "_all" : "_steady")));
     config_ = new ShipConfig(LoadShipConfig(kShipFile));
     DatasetOptions options;
     options.out_dir = dir_->string();
     options.ship_label = "ferry.json";
+    if (!kWithManoeuvres) {
+      options.files = {DatasetFile::kTowingTank, DatasetFile::kOpenWater,
+                       DatasetFile::kSeaTrials, DatasetFile::kEngineMap};
+    }
     report_ = new DatasetReport(GenerateDatasets(*config_, options));
   }
   static void TearDownTestSuite() {
@@ -52,13 +60,12 @@ class GeneratedDatasets : public ::testing::Test {
   static Eigen::VectorXd Col(const train::Table& t, const std::string& name) {
     return t.Column(name);
   }
-  static fs::path* dir_;
-  static ShipConfig* config_;
-  static DatasetReport* report_;
+  static inline fs::path* dir_ = nullptr;
+  static inline ShipConfig* config_ = nullptr;
+  static inline DatasetReport* report_ = nullptr;
 };
-fs::path* GeneratedDatasets::dir_ = nullptr;
-ShipConfig* GeneratedDatasets::config_ = nullptr;
-DatasetReport* GeneratedDatasets::report_ = nullptr;
+using GeneratedDatasets = GeneratedDatasetsT<true>;
+using SteadyDatasets = GeneratedDatasetsT<false>;
 
 void ExpectSameValues(const train::Table& shipped, const train::Table& regenerated,
                       const std::string& name) {
@@ -114,26 +121,37 @@ TEST_F(GeneratedDatasets, ShippedFilesAreExactlyWhatTheGeneratorWritesWithTheDef
   EXPECT_EQ(generated.size(), 14u);
 }
 
-TEST_F(GeneratedDatasets, ShippedTotalStaysUnderTenMegabytes) {
-  EXPECT_LT(report_->total_bytes(), 10L * 1000 * 1000);
-  long on_disk = 0;
-  for (const GeneratedFile& f : report_->files) {
-    on_disk += static_cast<long>(fs::file_size(kShippedDir + "/" + f.name));
+TEST(Datasets, ShippedTotalStaysUnderTenMegabytes) {
+  std::uintmax_t total = 0;
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kShippedDir)) {
+    if (!entry.is_regular_file()) continue;
+    if (entry.path().extension() == ".csv") ++files;
+    total += entry.file_size();
   }
-  EXPECT_EQ(on_disk, report_->total_bytes());
+  EXPECT_GE(files, 14);
+  EXPECT_LT(total, 10u * 1000 * 1000);
 }
 
-TEST_F(GeneratedDatasets, EveryFileStartsWithAProvenanceHeaderNamingGeneratorSeedAndShip) {
+TEST_F(SteadyDatasets, EveryFileStartsWithAProvenanceHeaderNamingGeneratorSeedAndShip) {
+  ASSERT_EQ(report_->files.size(), 4u);
   for (const GeneratedFile& f : report_->files) {
     const train::Table t = train::ReadCsv(f.path);
-    ASSERT_GE(t.comments().size(), 3u) << f.name;
+    ASSERT_GE(t.comments().size(), 5u) << f.name;
     EXPECT_NE(t.comments()[0].find("propsense datasets generate"), std::string::npos) << f.name;
     EXPECT_NE(t.comments()[1].find("ferry.json"), std::string::npos) << f.name;
     EXPECT_NE(t.comments()[1].find("seed 20261214"), std::string::npos) << f.name;
+    EXPECT_NE(t.comments()[1].find(std::to_string(f.stream_seed)), std::string::npos) << f.name;
+    bool noise = false, split = false;
+    for (const std::string& c : t.comments()) {
+      noise = noise || c.rfind(" noise:", 0) == 0;
+      split = split || c.rfind(" split:", 0) == 0;
+    }
+    EXPECT_TRUE(noise && split) << f.name;
   }
 }
 
-TEST_F(GeneratedDatasets, TowingTankResistanceRisesWithSpeedAndAtHighSpeedWithDisplacement) {
+TEST_F(SteadyDatasets, TowingTankResistanceRisesWithSpeedAndAtHighSpeedWithDisplacement) {
   const train::Table& t = Generated("towing_tank.csv");
   EXPECT_EQ(t.num_rows(), 15 * 29);
   const Eigen::VectorXd d = Col(t, "displacement_t"), u = Col(t, "true_ship_speed_mps"),
@@ -168,7 +186,7 @@ TEST_F(GeneratedDatasets, TowingTankResistanceRisesWithSpeedAndAtHighSpeedWithDi
   }
 }
 
-TEST_F(GeneratedDatasets, TowingTankTruthIsTheDirectHoltropMennenSumAtEveryDisplacement) {
+TEST_F(SteadyDatasets, TowingTankTruthIsTheDirectHoltropMennenSumAtEveryDisplacement) {
   const train::Table& t = Generated("towing_tank.csv");
   const Eigen::VectorXd d = Col(t, "displacement_t"), u = Col(t, "true_ship_speed_mps"),
                         r = Col(t, "true_hull_resistance_n");
@@ -181,7 +199,7 @@ TEST_F(GeneratedDatasets, TowingTankTruthIsTheDirectHoltropMennenSumAtEveryDispl
   }
 }
 
-TEST_F(GeneratedDatasets, MeasurementErrorsHaveTheStatedStandardDeviation) {
+TEST_F(SteadyDatasets, MeasurementErrorsHaveTheStatedStandardDeviation) {
   const DatasetOptions o;
   const train::Table& tank = Generated("towing_tank.csv");
   const double z_r = NormalisedErrorStd(Col(tank, "hull_resistance_n"),
@@ -200,7 +218,7 @@ TEST_F(GeneratedDatasets, MeasurementErrorsHaveTheStatedStandardDeviation) {
               1.0, 0.2);
 }
 
-TEST_F(GeneratedDatasets, OpenWaterTruthIsTheBSeriesAndEfficiencyPeaksBelowZeroThrust) {
+TEST_F(SteadyDatasets, OpenWaterTruthIsTheBSeriesAndEfficiencyPeaksBelowZeroThrust) {
   ASSERT_EQ(config_->propeller_kind, PropellerModelKind::kBSeries);
   const BSeriesOpenWater b_series(config_->b_series);
   const train::Table& t = Generated("open_water.csv");
@@ -227,7 +245,7 @@ TEST_F(GeneratedDatasets, OpenWaterTruthIsTheBSeriesAndEfficiencyPeaksBelowZeroT
   }
 }
 
-TEST_F(GeneratedDatasets, SeaTrialPowerBalanceHoldsThroughTheOpenWaterAndShaftEfficiencies) {
+TEST_F(SteadyDatasets, SeaTrialPowerBalanceHoldsThroughTheOpenWaterAndShaftEfficiencies) {
   const BSeriesOpenWater b_series(config_->b_series);
   const train::Table& t = Generated("sea_trials.csv");
   const double d = config_->b_series.diameter_m;
@@ -269,7 +287,7 @@ TEST_F(GeneratedDatasets, SeaTrialPowerBalanceHoldsThroughTheOpenWaterAndShaftEf
   EXPECT_GT(std::sqrt(sum_rel2 / nominal), 0.005);         // and there is noise
 }
 
-TEST_F(GeneratedDatasets, ExternalForceRowsNeedMorePowerAndShowMoreResistanceThanNominal) {
+TEST_F(SteadyDatasets, ExternalForceRowsNeedMorePowerAndShowMoreResistanceThanNominal) {
   const train::Table& t = Generated("sea_trials.csv");
   const Eigen::VectorXd flag = Col(t, "external_force_flag"), d = Col(t, "displacement_t"),
                         h = Col(t, "handle"), u = Col(t, "true_ship_speed_mps"),
@@ -311,7 +329,7 @@ TEST_F(GeneratedDatasets, ExternalForceRowsNeedMorePowerAndShowMoreResistanceTha
   EXPECT_GT(excess_ratio / flagged, 1.05);  // f is drawn in [0.05, 0.20)
 }
 
-TEST_F(GeneratedDatasets, EngineMapFollowsTheEngineModelAndSeedEquationEighteen) {
+TEST_F(SteadyDatasets, EngineMapFollowsTheEngineModelAndSeedEquationEighteen) {
   const train::Table& t = Generated("engine_map.csv");
   const DieselEngine engine(config_->engine);
   const DieselEngineParameters& e = config_->engine;
@@ -337,7 +355,7 @@ TEST_F(GeneratedDatasets, EngineMapFollowsTheEngineModelAndSeedEquationEighteen)
   }
 }
 
-TEST_F(GeneratedDatasets, HeldOutDisplacementsAreTestRowsOnlyInEverySteadyFile) {
+TEST_F(SteadyDatasets, HeldOutDisplacementsAreTestRowsOnlyInEverySteadyFile) {
   for (const char* name : {"towing_tank.csv", "sea_trials.csv"}) {
     const train::Table& t = Generated(name);
     const std::vector<std::string>& split = t.TextColumn("split");
@@ -377,6 +395,9 @@ TEST_F(GeneratedDatasets, ManoeuvresUseTheSimulateLogColumnsAndRespondToTheDeman
     const train::Table& t = Generated("manoeuvres/" + spec.name + ".csv");
     displacements.insert(spec.displacement_t);
     EXPECT_EQ(t.column_names(), expected) << spec.name;
+    ASSERT_GE(t.comments().size(), 4u) << spec.name;
+    EXPECT_NE(t.comments()[1].find("seed 20261214"), std::string::npos) << spec.name;
+    EXPECT_NE(t.comments()[3].find(ToString(spec.mode)), std::string::npos) << spec.name;
     EXPECT_EQ(t.num_rows(), 901) << spec.name;
     const Eigen::VectorXd u = Col(t, "state_ship_speed_mps");
     // Demand up at 30 s, down at 450 s: faster just before 450 s than at 30 s, slower at the end.
