@@ -385,7 +385,7 @@ TEST_F(GeneratedDatasets, ManoeuvresUseTheSimulateLogColumnsAndRespondToTheDeman
   probe.command = TimeProfile{6.0, {}};
   probe.displacement_t = 20000.0;
   probe.duration_s = 1.0;
-  probe.step_s = 0.01;
+  probe.step_s = 0.05;
   probe.log_period_s = 1.0;
   std::vector<std::string> expected = Simulate(*config_, probe, {}).log.column_names();
   expected.push_back("split");

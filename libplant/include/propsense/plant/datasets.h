@@ -99,7 +99,7 @@ struct ManoeuvreOptions {
   // seed's Fig. 8) and a ramp series (set-speed mode: demand ramps, closed loop).
   std::vector<ManoeuvreSpec> trials;
   double duration_s = 900.0;
-  double step_s = 0.01;        // integration step (the ship's control periods must be multiples)
+  double step_s = 0.05;        // integration step (the ship's control periods must be multiples)
   double log_period_s = 1.0;   // 1 Hz logging
   int significant_digits = 8;  // values rounded to this many digits (keeps the files small);
                                // |value| < 1e-12 is written as 0
