@@ -1,0 +1,52 @@
+#pragma once
+// Transfer functions of network neurons, applied element-wise to whole blocks of samples.
+// Names follow MATLAB (tansig, logsig, purelin, poslin) with FANN/Proben1 aliases.
+#include <optional>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "propsense/train/objective.h"
+
+namespace propsense::train {
+
+enum class Activation { kTanh, kLogistic, kLinear, kRelu, kElliott };
+
+// Canonical names "tansig" "logsig" "purelin" "relu" "elliott"; FromString also accepts
+// "tanh" "logistic" "sigmoid" "linear" "identity" "poslin" "elliot" (case-sensitive).
+std::string_view ToString(Activation activation);
+std::optional<Activation> ActivationFromString(std::string_view name);
+
+// Scalar reference values (std library functions; not for hot loops).
+//   tansig  f = tanh(z)            f' = 1 - f^2
+//   logsig  f = 1 / (1 + e^-z)     f' = f (1 - f)
+//   purelin f = z                  f' = 1
+//   relu    f = max(0, z)          f' = [z > 0]   (0 at z = 0)
+//   elliott f = z / (1 + |z|)      f' = 1 / (1 + |z|)^2 = (1 - |f|)^2   (Elliott 1993; Proben1)
+double ActivationValue(Activation activation, double z);
+double ActivationDerivative(Activation activation, double z);
+
+// In place: values <- f(values), for a whole block (vectorised; tansig and logsig use FastTanh).
+void ApplyActivation(Activation activation, Eigen::Ref<Matrix> values);
+
+// In place: deltas <- deltas .* f'(z), where f' is computed from the activation OUTPUTS
+// outputs = f(z) (every supported f' is a function of f alone, see the table above).
+void MultiplyByDerivative(Activation activation, const Eigen::Ref<const Matrix>& outputs,
+                          Eigen::Ref<Matrix> deltas);
+
+// Vectorised hyperbolic tangent of count contiguous doubles, in place (may alias nothing else).
+// Method (Cephes tanh.c, S. L. Moshier): |x| < 0.625: x + x^3 P(x^2)/Q(x^2); otherwise
+// sign(x) (1 - 2 / (exp(2|x|) + 1)) with Eigen's vectorised exp. Stated accuracy: within
+// kFastTanhMaxUlp units in the last place of std::tanh over the whole double range
+// (tested in activation_test.cc); exact +-1 beyond |x| ~ 19.1, NaN propagates.
+inline constexpr double kFastTanhMaxUlp = 4.0;
+void FastTanh(double* values, Eigen::Index count);
+double FastTanh(double x);
+
+// Flat versions of ApplyActivation / MultiplyByDerivative on count contiguous doubles (the hot
+// path of the network objective).
+void ApplyActivation(Activation activation, double* values, Eigen::Index count);
+void MultiplyByDerivative(Activation activation, const double* outputs, double* deltas,
+                          Eigen::Index count);
+
+}  // namespace propsense::train
