@@ -360,7 +360,7 @@ std::vector<Eigen::Index> RunIds(const Table& table, const TimeSeriesOptions& op
         }
       }
     } else {
-      const auto seg = table.Column(options.segment_column);
+      const Eigen::Ref<const Eigen::VectorXd> seg = table.Column(options.segment_column);
       for (Eigen::Index i = 1; i < n; ++i) {
         if (!(seg(i) == seg(i - 1))) boundary[static_cast<std::size_t>(i)] = true;
       }
@@ -368,7 +368,7 @@ std::vector<Eigen::Index> RunIds(const Table& table, const TimeSeriesOptions& op
   }
   if (!options.time_column.empty() && table.HasColumn(options.time_column) &&
       !table.IsTextColumn(options.time_column) && n > 1) {
-    const auto t = table.Column(options.time_column);
+    const Eigen::Ref<const Eigen::VectorXd> t = table.Column(options.time_column);
     std::vector<double> steps;
     for (Eigen::Index i = 1; i < n; ++i) {
       const double dt = t(i) - t(i - 1);
@@ -508,7 +508,7 @@ struct ColumnRef {
 };
 
 void CheckFinite(const Table& table, const std::string& column) {
-  const auto values = table.Column(column);
+  const Eigen::Ref<const Eigen::VectorXd> values = table.Column(column);
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values(i))) {
       throw InputError(LineOf(table, i) + ": column '" + column + "': expected a finite number, got " +
@@ -530,7 +530,7 @@ void FillFeatures(const Table& table, const std::vector<InputSpec>& inputs, Eige
                   Eigen::Ref<Vector> out) {
   Eigen::Index f = 0;
   for (const InputSpec& in : inputs) {
-    const auto column = table.Column(in.column);
+    const Eigen::Ref<const Eigen::VectorXd> column = table.Column(in.column);
     for (int d : in.delays) out(f++) = column(row - d);
   }
 }
