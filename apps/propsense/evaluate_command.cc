@@ -1,0 +1,54 @@
+// `propsense evaluate`: error measures of a model on a CSV file holding its output columns.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "propsense/train/model.h"
+#include "propsense/train/trainer.h"
+
+namespace propsense::app {
+namespace {
+
+struct EvaluateArgs {
+  std::string model, data;
+  bool clamp = false, json = false;
+};
+
+CommandRun SetupEvaluate(CLI::App& parent) {
+  auto* cmd = parent.add_subcommand("evaluate", "Compare a model's predictions with measured outputs");
+  auto a = std::make_shared<EvaluateArgs>();
+  cmd->add_option("--model", a->model, "model file written by `propsense train`")->required();
+  cmd->add_option("--data", a->data, "CSV file with the model's input and output columns")->required();
+  cmd->add_flag("--clamp", a->clamp, "clamp inputs to the training range before predicting");
+  cmd->add_flag("--json", a->json, "print one JSON object");
+  return [a]() -> int {
+    const train::Model model = train::LoadModel(a->model);
+    const train::Table table = train::ReadDataCsv(a->data);
+    train::PredictOptions options;
+    options.clamp_to_training_range = a->clamp;
+    const train::EvaluationReport r = train::EvaluateModel(model, table, options);
+    if (a->json) {
+      std::cout << train::EvaluationReportToJson(r) << "\n";
+      return kExitOk;
+    }
+    std::cout << a->data << ": " << r.rows_used << " rows used, " << r.rows_without_history
+              << " without full delay history, " << r.rows_extrapolating
+              << " outside the training range\n";
+    char line[256];
+    for (std::size_t o = 0; o < r.outputs.size(); ++o) {
+      const auto& m = r.metrics[o];
+      std::snprintf(line, sizeof line,
+                    "  %s: MSE %.4g  RMSE %.4g  MAE %.4g  max %.4g  R2 %.4f  R %.4f  slope %.4f  "
+                    "intercept %.4g\n",
+                    r.outputs[o].c_str(), m.mse, m.rmse, m.mae, m.max_error, m.r_squared, m.r,
+                    m.slope, m.intercept);
+      std::cout << line;
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace
+PROPSENSE_REGISTER_COMMAND("evaluate", SetupEvaluate);
+}  // namespace propsense::app

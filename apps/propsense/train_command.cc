@@ -1,0 +1,193 @@
+// `propsense train`: trains a soft-sensor network on a CSV file and writes a model file.
+// Parses options into train::TrainOptions, calls train::TrainNetwork, prints the summary.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "propsense/train/atomic_file.h"
+#include "propsense/train/csv.h"
+#include "propsense/train/error.h"
+#include "propsense/train/progress.h"
+#include "propsense/train/trainer.h"
+
+namespace propsense::app {
+namespace {
+
+struct TrainArgs {
+  std::string data, inputs, outputs, hidden = "10", algorithm = "lm";
+  std::string division = "random:0.7,0.15,0.15", out, record;
+  std::string scaling = "mapminmax", hidden_activation = "tansig", output_activation = "purelin";
+  std::uint64_t seed = 1;
+  int restarts = 1, threads = 0;
+  std::optional<int> epochs, max_fail;
+  std::optional<double> goal, min_grad, time_s, learning_rate, momentum;
+  double regularization = 0.0;
+  bool legacy_2002 = false, json = false, quiet = false;
+};
+
+std::string Format(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", v);
+  return buffer;
+}
+
+void PrintText(const train::TrainReport& r, const std::string& out) {
+  const train::TrainingSummary& s = r.summary;
+  std::cout << s.algorithm << ": " << train::ToString(s.stop_reason) << " (" << s.message
+            << ") after " << s.epochs << " epochs, best epoch " << s.best_epoch << ", "
+            << Format(r.training_time_s) << " s\n";
+  std::cout << "samples: " << r.num_train << " train, " << r.num_validation << " validation, "
+            << r.num_test << " test\n";
+  if (!r.removed_inputs.empty()) {
+    std::cout << "constant inputs removed:";
+    for (const auto& name : r.removed_inputs) std::cout << " " << name;
+    std::cout << "\n";
+  }
+  const train::RestartOutcome& b = r.best();
+  std::cout << "perf (MSE of scaled targets): train " << Format(b.train_perf) << ", validation "
+            << Format(b.validation_perf) << ", test " << Format(b.test_perf) << "\n";
+  if (r.restarts.size() > 1) {
+    std::cout << "restarts: " << r.restarts.size() << ", kept #" << r.best_restart
+              << " (lowest validation perf); test perf mean " << Format(r.test_perf_mean)
+              << ", sd " << Format(r.test_perf_sd) << "\n";
+  }
+  for (const auto& split : r.metrics) {
+    for (std::size_t o = 0; o < split.outputs.size(); ++o) {
+      const auto& m = split.outputs[o];
+      std::cout << "  " << train::ToString(split.split) << " " << r.model.outputs[o] << ": RMSE "
+                << Format(m.rmse) << ", MAE " << Format(m.mae) << ", max " << Format(m.max_error)
+                << ", R2 " << Format(m.r_squared) << ", R " << Format(m.r) << "\n";
+    }
+  }
+  std::cout << "model written to " << out << "\n";
+}
+
+CommandRun SetupTrain(CLI::App& parent) {
+  auto* cmd = parent.add_subcommand("train", "Train a network soft sensor on a CSV file");
+  auto a = std::make_shared<TrainArgs>();
+  cmd->add_option("--data", a->data, "CSV file with input and output columns")->required();
+  cmd->add_option("--inputs", a->inputs,
+                  "input columns, comma-separated; delays in samples after @: a,b@0,5,10")
+      ->required();
+  cmd->add_option("--outputs", a->outputs, "output columns, comma-separated")->required();
+  cmd->add_option("--hidden", a->hidden, "hidden layer sizes, e.g. 10 or 10,5; 0 = linear model")
+      ->capture_default_str();
+  cmd->add_option("--algorithm", a->algorithm,
+                  "scg|lm|br|cgf|cgp|cgb|oss|bfgs|lbfgs|rprop|gdx|gda|gdm|gd|incremental")
+      ->capture_default_str();
+  cmd->add_option("--division", a->division,
+                  "random:T,V,S | block:T,V,S | interleaved:T,V,S | column:NAME | "
+                  "index:TRAIN_FILE,VALIDATION_FILE,TEST_FILE | all")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the division and restart 0")->capture_default_str();
+  cmd->add_option("--restarts", a->restarts, "independent restarts (seeds seed..seed+K-1)")
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "threads for the restarts (0: one per core)")
+      ->capture_default_str();
+  cmd->add_option("--epochs", a->epochs, "maximum epochs (default 1000)");
+  cmd->add_option("--goal", a->goal, "performance goal (default 0)");
+  cmd->add_option("--min-grad", a->min_grad, "minimum gradient norm (default per algorithm)");
+  cmd->add_option("--max-fail", a->max_fail, "validation failures before stopping; 0 disables");
+  cmd->add_option("--time", a->time_s, "maximum training time per restart in seconds");
+  cmd->add_option("--learning-rate", a->learning_rate, "gd/gdm/gdx/incremental learning rate");
+  cmd->add_option("--momentum", a->momentum, "gdm/gdx/incremental momentum");
+  cmd->add_option("--regularization", a->regularization, "MATLAB performParam.regularization")
+      ->capture_default_str();
+  cmd->add_option("--scaling", a->scaling, "mapminmax|mapstd|none (inputs and outputs)")
+      ->capture_default_str();
+  cmd->add_option("--hidden-activation", a->hidden_activation, "tansig|logsig|purelin|relu|elliott")
+      ->capture_default_str();
+  cmd->add_option("--output-activation", a->output_activation, "purelin|tansig|logsig|...")
+      ->capture_default_str();
+  cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
+                "MATLAB NNT 4 (2002) CG defaults: epochs 100, max_fail 5, min_grad 1e-6");
+  cmd->add_option("--out", a->out, "model file to write (JSON)")->required();
+  cmd->add_option("--record", a->record, "per-epoch training record CSV to write");
+  cmd->add_flag("--json", a->json, "print one JSON summary object");
+  cmd->add_flag("--quiet", a->quiet, "no progress line");
+
+  return [a]() -> int {
+    train::TrainOptions o;
+    std::string hash;
+    const train::DivisionSpec division = train::ParseDivision(a->division);
+    std::vector<std::string> text_columns;
+    if (division.method == train::DivisionMethod::kColumn) text_columns.push_back(division.column);
+    const train::Table table = train::ReadDataCsv(a->data, text_columns, &hash);
+    o.data_source = a->data;
+    o.data_hash = hash;
+    o.inputs = train::ParseInputList(a->inputs);
+    o.outputs = train::ParseNameList(a->outputs, "outputs");
+    o.hidden_sizes = train::ParseHiddenSizes(a->hidden);
+    o.division = division;
+    o.seed = a->seed;
+    o.restarts = a->restarts;
+    o.threads = a->threads;
+    o.regularization = a->regularization;
+    const auto scaling = train::ScalingMethodFromString(a->scaling);
+    if (!scaling) throw InputError("--scaling '" + a->scaling + "': expected mapminmax, mapstd or none");
+    o.input_scaling.method = o.output_scaling.method = *scaling;
+    const auto hidden_act = train::ActivationFromString(a->hidden_activation);
+    if (!hidden_act) throw InputError("--hidden-activation '" + a->hidden_activation + "': unknown");
+    o.hidden_activation = *hidden_act;
+    const auto output_act = train::ActivationFromString(a->output_activation);
+    if (!output_act) throw InputError("--output-activation '" + a->output_activation + "': unknown");
+    o.output_activation = *output_act;
+    if (a->algorithm == "incremental") {
+      o.incremental = true;
+    } else {
+      const auto algorithm = train::AlgorithmFromString(a->algorithm);
+      if (!algorithm) {
+        throw InputError("--algorithm '" + a->algorithm +
+                         "': expected scg, lm, br, cgf, cgp, cgb, oss, bfgs, lbfgs, rprop, gdx, gda, "
+                         "gdm, gd or incremental");
+      }
+      o.minimizer.algorithm = *algorithm;
+    }
+    if (a->legacy_2002) o.ApplyMatlabLegacy2002();
+    train::StoppingCriteria& stop = o.minimizer.stopping;
+    if (a->epochs) stop.max_epochs = *a->epochs;
+    if (a->goal) stop.goal = *a->goal;
+    if (a->min_grad) stop.min_gradient = *a->min_grad;
+    if (a->max_fail) stop.max_fail = *a->max_fail;
+    if (a->time_s) stop.max_time_s = *a->time_s;
+    if (a->learning_rate) {
+      o.minimizer.gradient_descent.learning_rate = *a->learning_rate;
+      o.incremental_options.learning_rate = *a->learning_rate;
+    }
+    if (a->momentum) {
+      o.minimizer.gradient_descent.momentum = *a->momentum;
+      o.incremental_options.momentum = *a->momentum;
+    }
+    train::ProgressLine progress(&std::cerr, ShowProgress(a->quiet || a->json), stop.max_epochs,
+                                 o.restarts);
+    if (progress.enabled()) {
+      o.on_epoch = [&progress](int restart, const train::EpochRecord& r) {
+        return progress.Update(restart, r);
+      };
+    }
+    const train::TrainReport report = train::TrainNetwork(table, o);
+    progress.Finish();
+    if (!report.success) {
+      if (a->json) {
+        std::cout << train::TrainReportToJson(report) << "\n";
+      }
+      std::cerr << "propsense train: failed: " << report.message << "; no model written\n";
+      return kExitRunFailed;
+    }
+    train::SaveModel(a->out, report.model);
+    if (!a->record.empty()) {
+      train::WriteCsv(a->record, train::TrainingRecordTable(report.summary.record));
+    }
+    if (a->json) {
+      std::cout << train::TrainReportToJson(report) << "\n";
+    } else {
+      PrintText(report, a->out);
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace
+PROPSENSE_REGISTER_COMMAND("train", SetupTrain);
+}  // namespace propsense::app

@@ -1,0 +1,126 @@
+#pragma once
+// The training facade: Table + TrainOptions -> TrainReport (model, summary, per-epoch record).
+// Builds the dataset (inputs with delays, division), fits the scalers on the training samples,
+// builds the network objective, runs Minimize (or incremental BP) K times from different seeds
+// in parallel, keeps the restart with the lowest validation error, and reports the spread.
+// Defaults follow MATLAB fitnet(10): tansig hidden layer of 10, purelin output, mapminmax on
+// inputs and outputs with removeconstantrows, dividerand 0.7/0.15/0.15, trainlm, max_fail 6.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "propsense/train/dataset.h"
+#include "propsense/train/incremental.h"
+#include "propsense/train/metrics.h"
+#include "propsense/train/minimizer.h"
+#include "propsense/train/model.h"
+#include "propsense/train/network.h"
+#include "propsense/train/scaler.h"
+#include "propsense/train/table.h"
+
+namespace propsense::train {
+
+struct TrainOptions {
+  // Data.
+  std::vector<InputSpec> inputs;
+  std::vector<std::string> outputs;
+  DivisionSpec division;  // random 0.70 / 0.15 / 0.15
+  TimeSeriesOptions time_series;
+  // Network.
+  std::vector<int> hidden_sizes = {10};  // {} : no hidden layer (linear model)
+  Activation hidden_activation = Activation::kTanh;
+  Activation output_activation = Activation::kLinear;
+  bool shortcut = false;
+  Initialization initialization = Initialization::kNguyenWidrow;
+  double initialization_range = 0.5;  // kUniform only
+  // Scaling (fitted on the training samples only).
+  ScalerOptions input_scaling;   // mapminmax [-1, 1], removeconstantrows
+  ScalerOptions output_scaling;  // the same
+  double regularization = 0.0;   // MATLAB performParam.regularization
+  // Training.
+  bool incremental = false;      // on-line BP instead of Minimize
+  MinimizerOptions minimizer = DefaultMinimizer();  // trainlm (fitnet default)
+  IncrementalOptions incremental_options;  // its `stopping` is replaced by minimizer.stopping
+  std::uint64_t seed = 1;        // division, and restart k initialises from seed + k
+  int restarts = 1;
+  int threads = 0;               // 0: one per core (at most `restarts`)
+  // Provenance written into the model.
+  std::string data_source;
+  std::string data_hash;         // FNV-1a 64 hex of the CSV bytes; empty: of FormatCsv(table)
+  // Called once per epoch of every restart (serialised by a mutex); false stops that restart.
+  std::function<bool(int restart, const EpochRecord&)> on_epoch;
+
+  static MinimizerOptions DefaultMinimizer();
+  // MATLAB 2002 (NNT 4) CG-family defaults: epochs 100, max_fail 5, min_grad 1e-6. NNT 4 stopped
+  // when numFail > max_fail, i.e. at the 6th rising validation check; propsense stops at
+  // val_fail >= max_fail, so the preset stores max_fail = 6 to stop at the same epoch.
+  static TrainOptions MatlabLegacy2002();
+  void ApplyMatlabLegacy2002();
+  std::string AlgorithmName() const;  // "trainlm", ..., or "incremental"
+  bool IsValid(std::string* error) const;
+};
+
+struct RestartOutcome {
+  std::uint64_t seed = 0;
+  StopReason stop_reason = StopReason::kNone;
+  std::string message;
+  int epochs = 0;
+  int best_epoch = 0;
+  double training_time_s = 0.0;
+  double train_perf = 0.0;       // MSE on scaled targets at the returned weights
+  double validation_perf = 0.0;  // NaN when there is no validation set
+  double test_perf = 0.0;        // NaN when there is no test set
+};
+
+struct SplitMetrics {
+  Split split = Split::kTrain;
+  Eigen::Index count = 0;
+  std::vector<RegressionMetrics> outputs;  // per output, in the output's own units
+};
+
+struct TrainReport {
+  bool success = false;          // false: every restart diverged or was invalid; no model
+  std::string message;
+  Model model;
+  TrainingSummary summary;       // of the kept restart, with its per-epoch record
+  int best_restart = 0;
+  std::vector<RestartOutcome> restarts;
+  double test_perf_mean = 0.0;   // over the usable restarts
+  double test_perf_sd = 0.0;     // sample standard deviation (0 for one restart)
+  std::vector<std::string> removed_inputs;   // constant features dropped (removeconstantrows)
+  std::vector<std::string> removed_outputs;
+  Eigen::Index num_train = 0, num_validation = 0, num_test = 0;
+  std::vector<SplitMetrics> metrics;  // train, validation, test (non-empty sets only)
+  double training_time_s = 0.0;  // wall time of all restarts
+  const RestartOutcome& best() const { return restarts.at(static_cast<std::size_t>(best_restart)); }
+};
+
+// Throws InputError for invalid options or data (messages name the field or column). Numerical
+// failure is reported in the result (success == false), never thrown.
+TrainReport TrainNetwork(const Table& table, const TrainOptions& options);
+
+// Per-epoch record as a table: epoch, time_s, train_perf, validation_perf, test_perf,
+// gradient_norm, step, mu, lambda, validation_failures.
+Table TrainingRecordTable(const std::vector<EpochRecord>& record);
+
+// One JSON object: stop_reason, epochs, training_time_s, best_epoch, train_perf, validation_perf,
+// test_perf, algorithm, restarts (with spread), sample counts, removed inputs, per-split metrics.
+std::string TrainReportToJson(const TrainReport& report);
+// Metrics per output as one JSON object.
+std::string EvaluationReportToJson(const EvaluationReport& report);
+
+}  // namespace propsense::train
+
+namespace propsense::train {
+// "10" -> {10}; "10,5" -> {10, 5}; "0" -> {} (no hidden layer: a linear model with purelin output).
+// Throws InputError naming the bad size.
+std::vector<int> ParseHiddenSizes(std::string_view text);
+}  // namespace propsense::train
+
+namespace propsense::train {
+// Reads a data CSV strictly, keeping `split`, `segment` and `extra_text_columns` as text, and
+// returns the FNV-1a 64 hash of its bytes in *fnv1a64 (when not null) for the model file.
+Table ReadDataCsv(const std::string& path, const std::vector<std::string>& extra_text_columns = {},
+                  std::string* fnv1a64 = nullptr);
+}  // namespace propsense::train

@@ -1,0 +1,207 @@
+#include "propsense/train/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "propsense/train/error.h"
+
+namespace propsense::train {
+namespace {
+
+// y = sin(x1) + x2^2 on n seeded uniform points, x1 in [-2, 2], x2 in [-1.5, 1.5].
+Table SinPlusSquare(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix v(n, 3);
+  for (int i = 0; i < n; ++i) {
+    v(i, 0) = 2.0 * u(rng);
+    v(i, 1) = 1.5 * u(rng);
+    v(i, 2) = std::sin(v(i, 0)) + v(i, 1) * v(i, 1);
+  }
+  return Table({"x1_m", "x2_m", "y_n"}, v);
+}
+
+TrainOptions Options(Algorithm algorithm) {
+  TrainOptions o;
+  o.inputs = ParseInputList("x1_m,x2_m");
+  o.outputs = {"y_n"};
+  o.minimizer.algorithm = algorithm;
+  o.seed = 11;
+  return o;
+}
+
+double TestMse(const TrainReport& r) {
+  for (const SplitMetrics& m : r.metrics) {
+    if (m.split == Split::kTest) return m.outputs.at(0).mse;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(TrainNetwork, LevenbergMarquardtFitsSinPlusSquareBelowTestMse1e3) {
+  const TrainReport r = TrainNetwork(SinPlusSquare(400, 5), Options(Algorithm::kLevenbergMarquardt));
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.num_train, 280);
+  EXPECT_EQ(r.num_validation, 60);
+  EXPECT_EQ(r.num_test, 60);
+  // Test MSE in the output's own units; the output variance is about 0.9.
+  EXPECT_LT(TestMse(r), 1e-3) << r.summary.BriefReport();
+  EXPECT_EQ(r.model.training.algorithm, "trainlm");
+  EXPECT_EQ(r.model.network.hidden_sizes, std::vector<int>({10}));
+  EXPECT_FALSE(r.summary.record.empty());
+}
+
+TEST(TrainNetwork, ScaledConjugateGradientFitsSinPlusSquareBelowTestMse1e2) {
+  // MATLAB defaults (max_fail 6, 1000 epochs); noise-free data.
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  const TrainReport r = TrainNetwork(SinPlusSquare(400, 5), o);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_LT(TestMse(r), 1e-2) << r.summary.BriefReport();
+  EXPECT_EQ(r.model.training.algorithm, "trainscg");
+}
+
+TEST(TrainNetwork, IncrementalBackPropagationIsAvailableThroughTheFacade) {
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.incremental = true;
+  o.incremental_options.learning_rate = 0.02;
+  o.incremental_options.momentum = 0.5;
+  o.minimizer.stopping.max_epochs = 200;
+  const TrainReport r = TrainNetwork(SinPlusSquare(300, 5), o);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.model.training.algorithm, "incremental");
+  EXPECT_LT(TestMse(r), 0.05) << r.summary.BriefReport();
+}
+
+TEST(TrainNetwork, NoHiddenLayerGivesTheLeastSquaresLinearModel) {
+  // y = 2 a - 3 b + 1 exactly: a linear net must reproduce it.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 10.0);
+  Matrix v(100, 3);
+  for (int i = 0; i < 100; ++i) {
+    v(i, 0) = u(rng);
+    v(i, 1) = u(rng);
+    v(i, 2) = 2 * v(i, 0) - 3 * v(i, 1) + 1;
+  }
+  TrainOptions o;
+  o.inputs = ParseInputList("a_m,b_m");
+  o.outputs = {"y_n"};
+  o.hidden_sizes = {};
+  const TrainReport r = TrainNetwork(Table({"a_m", "b_m", "y_n"}, v), o);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_LT(r.metrics.back().outputs[0].max_error, 1e-6);
+  const Table probe({"a_m", "b_m"}, (Matrix(1, 2) << 4.0, 1.0).finished());
+  EXPECT_NEAR(Predict(r.model, probe).values(0, 0), 6.0, 1e-6);
+}
+
+TEST(TrainNetwork, MultiStartIsDeterministicAndKeepsTheBestValidationRestart) {
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.hidden_sizes = {4};
+  o.minimizer.stopping.max_epochs = 60;
+  o.restarts = 4;
+  o.threads = 2;
+  const Table t = SinPlusSquare(200, 9);
+  const TrainReport a = TrainNetwork(t, o);
+  o.threads = 1;
+  const TrainReport b = TrainNetwork(t, o);
+  ASSERT_TRUE(a.success && b.success);
+  EXPECT_EQ(a.model.weights, b.model.weights);
+  ASSERT_EQ(a.restarts.size(), 4u);
+  double best = std::numeric_limits<double>::infinity();
+  int best_k = -1;
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(a.restarts[static_cast<std::size_t>(k)].seed, 11u + static_cast<unsigned>(k));
+    EXPECT_EQ(a.restarts[static_cast<std::size_t>(k)].validation_perf,
+              b.restarts[static_cast<std::size_t>(k)].validation_perf);
+    if (a.restarts[static_cast<std::size_t>(k)].validation_perf < best) {
+      best = a.restarts[static_cast<std::size_t>(k)].validation_perf;
+      best_k = k;
+    }
+    sum += a.restarts[static_cast<std::size_t>(k)].test_perf;
+  }
+  EXPECT_EQ(a.best_restart, best_k);
+  EXPECT_EQ(a.model.training.validation_perf, best);
+  EXPECT_NEAR(a.test_perf_mean, sum / 4, 1e-15);
+  EXPECT_GT(a.test_perf_sd, 0.0);
+  // The restarts differ (different initial weights).
+  EXPECT_NE(a.restarts[0].validation_perf, a.restarts[1].validation_perf);
+}
+
+TEST(TrainNetwork, DivergenceIsReportedAndGivesNoModel) {
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.hidden_sizes = {};
+  o.incremental = true;
+  o.incremental_options.learning_rate = 1e4;
+  const TrainReport r = TrainNetwork(SinPlusSquare(100, 1), o);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("non_finite_cost"), std::string::npos) << r.message;
+}
+
+TEST(TrainNetwork, BadInputIsAnInputError) {
+  TrainOptions o = Options(Algorithm::kLevenbergMarquardt);
+  o.inputs = ParseInputList("x1_m,rpm");
+  EXPECT_THROW(TrainNetwork(SinPlusSquare(50, 1), o), InputError);
+  o = Options(Algorithm::kLevenbergMarquardt);
+  o.restarts = 0;
+  try {
+    TrainNetwork(SinPlusSquare(50, 1), o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "train.restarts must be >= 1");
+  }
+}
+
+TEST(TrainNetwork, ConstantInputsAreReportedAndDropped) {
+  Table t = SinPlusSquare(120, 2);
+  t.AddColumn("draft_m", Eigen::VectorXd::Constant(120, 5.5));
+  TrainOptions o = Options(Algorithm::kLevenbergMarquardt);
+  o.inputs = ParseInputList("x1_m,draft_m,x2_m");
+  o.minimizer.stopping.max_epochs = 5;
+  const TrainReport r = TrainNetwork(t, o);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.removed_inputs, std::vector<std::string>({"draft_m"}));
+  EXPECT_EQ(r.model.network.num_inputs, 2);
+  // The model still takes all three columns.
+  EXPECT_TRUE(std::isfinite(Predict(r.model, t).values(0, 0)));
+}
+
+TEST(TrainOptions, DefaultsAreFitnetsAndTheLegacyPresetIsNnt4) {
+  const TrainOptions o;
+  EXPECT_EQ(o.hidden_sizes, std::vector<int>({10}));
+  EXPECT_EQ(o.hidden_activation, Activation::kTanh);
+  EXPECT_EQ(o.output_activation, Activation::kLinear);
+  EXPECT_EQ(o.minimizer.algorithm, Algorithm::kLevenbergMarquardt);
+  EXPECT_EQ(o.input_scaling.method, ScalingMethod::kMapMinMax);
+  EXPECT_EQ(o.division.method, DivisionMethod::kRandom);
+  EXPECT_DOUBLE_EQ(o.division.train, 0.70);
+  EXPECT_EQ(o.minimizer.stopping.max_fail.value_or(6), 6);
+  const TrainOptions legacy = TrainOptions::MatlabLegacy2002();
+  EXPECT_EQ(legacy.minimizer.stopping.max_epochs, 100);
+  EXPECT_EQ(legacy.minimizer.stopping.min_gradient, 1e-6);
+  EXPECT_EQ(legacy.minimizer.stopping.max_fail, 6);  // NNT 4 "numFail > 5"
+  EXPECT_EQ(ParseHiddenSizes("10,5"), std::vector<int>({10, 5}));
+  EXPECT_TRUE(ParseHiddenSizes("0").empty());
+  EXPECT_THROW(ParseHiddenSizes("10,0"), InputError);
+}
+
+TEST(TrainReportToJson, HoldsTheSummaryKeys) {
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.minimizer.stopping.max_epochs = 3;
+  const TrainReport r = TrainNetwork(SinPlusSquare(60, 1), o);
+  const nlohmann::json j = nlohmann::json::parse(TrainReportToJson(r));
+  for (const char* key : {"stop_reason", "epochs", "training_time_s", "best_epoch", "train_perf",
+                          "validation_perf", "test_perf", "restarts", "metrics"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["epochs"].get<int>(), r.summary.epochs);
+  const Table record = TrainingRecordTable(r.summary.record);
+  EXPECT_EQ(record.num_rows(), static_cast<Eigen::Index>(r.summary.record.size()));
+  EXPECT_TRUE(record.HasColumn("validation_failures"));
+  EXPECT_TRUE(record.HasColumn("gradient_norm"));
+}
+
+}  // namespace
+}  // namespace propsense::train
