@@ -35,15 +35,21 @@ CommandRun SetupEvaluate(CLI::App& parent) {
     std::cout << a->data << ": " << r.rows_used << " rows used, " << r.rows_without_history
               << " without full delay history, " << r.rows_extrapolating
               << " outside the training range\n";
-    char line[256];
-    for (std::size_t o = 0; o < r.outputs.size(); ++o) {
-      const auto& m = r.metrics[o];
-      std::snprintf(line, sizeof line,
-                    "  %s: MSE %.4g  RMSE %.4g  MAE %.4g  max %.4g  R2 %.4f  R %.4f  slope %.4f  "
-                    "intercept %.4g\n",
-                    r.outputs[o].c_str(), m.mse, m.rmse, m.mae, m.max_error, m.r_squared, m.r,
-                    m.slope, m.intercept);
-      std::cout << line;
+    auto print = [&r](const std::string& prefix, const std::vector<train::RegressionMetrics>& ms) {
+      char line[320];
+      for (std::size_t o = 0; o < r.outputs.size(); ++o) {
+        const train::RegressionMetrics& m = ms[o];
+        std::snprintf(line, sizeof line,
+                      "  %s%s: MSE %.4g  RMSE %.4g  MAE %.4g  max %.4g  R2 %.4f  R %.4f  slope "
+                      "%.4f  intercept %.4g\n",
+                      prefix.c_str(), r.outputs[o].c_str(), m.mse, m.rmse, m.mae, m.max_error,
+                      m.r_squared, m.r, m.slope, m.intercept);
+        std::cout << line;
+      }
+    };
+    print("", r.metrics);
+    for (std::size_t s = 0; s < r.split_names.size(); ++s) {
+      print(r.split_names[s] + " ", r.split_metrics[s]);
     }
     return kExitOk;
   };

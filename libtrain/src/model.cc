@@ -499,6 +499,26 @@ EvaluationReport EvaluateModel(const Model& model, const Table& table,
     }
   }
   report.metrics = PerOutputMetrics(predicted, targets);
+  if (table.IsTextColumn("split")) {
+    const std::vector<std::string>& split = table.TextColumn("split");
+    std::vector<std::vector<Eigen::Index>> members;
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const std::string& name = split[static_cast<std::size_t>(used[k])];
+      const auto it = std::find(report.split_names.begin(), report.split_names.end(), name);
+      if (it == report.split_names.end()) {
+        report.split_names.push_back(name);
+        members.emplace_back();
+      }
+      members[static_cast<std::size_t>(
+                  std::find(report.split_names.begin(), report.split_names.end(), name) -
+                  report.split_names.begin())]
+          .push_back(static_cast<Eigen::Index>(k));
+    }
+    for (const auto& columns : members) {
+      report.split_metrics.push_back(
+          PerOutputMetrics(Dataset::Columns(predicted, columns), Dataset::Columns(targets, columns)));
+    }
+  }
   return report;
 }
 

@@ -425,6 +425,13 @@ std::string EvaluationReportToJson(const EvaluationReport& report) {
   j["rows_without_history"] = report.rows_without_history;
   j["rows_extrapolating"] = report.rows_extrapolating;
   j["metrics"] = MetricsJson(report.outputs, report.metrics);
+  if (!report.split_names.empty()) {
+    nlohmann::json splits = nlohmann::json::object();
+    for (std::size_t s = 0; s < report.split_names.size(); ++s) {
+      splits[report.split_names[s]] = MetricsJson(report.outputs, report.split_metrics[s]);
+    }
+    j["splits"] = splits;
+  }
   return j.dump(1);
 }
 

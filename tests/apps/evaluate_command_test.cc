@@ -19,6 +19,9 @@ TEST_F(EvaluateCommand, EvaluatePrintsMetricsAsJson) {
   EXPECT_EQ(j["rows_used"], 200);
   EXPECT_LT(j["metrics"]["y_n"]["rmse"].get<double>(), 0.1);
   EXPECT_GT(j["metrics"]["y_n"]["r"].get<double>(), 0.99);
+  // data.csv has a split column: one block of measures per split.
+  EXPECT_EQ(j["splits"]["validation"]["y_n"]["count"], 40);
+  EXPECT_EQ(j["splits"]["train"]["y_n"]["count"], 120);
 }
 
 TEST_F(EvaluateCommand, PrintsOneLinePerOutputAndRejectsDataWithoutTheOutput) {

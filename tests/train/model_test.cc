@@ -215,6 +215,19 @@ TEST(EvaluateModel, ComparesWithTheOutputColumns) {
   EXPECT_EQ(r.rows_used, 2);
 }
 
+TEST(EvaluateModel, ReportsEachSplitOfASplitColumn) {
+  const Model m = LinearModel();
+  // Predictions 0 and 750 (see above); errors 1 (train) and -2 (test).
+  Table t({"speed_mps", "pitch_ratio", "power_w"},
+          (Matrix(3, 3) << 2.5, 2.0, 1.0, 10.0, -1.0, 748.0, 2.5, 2.0, -1.0).finished());
+  t.AddTextColumn("split", {"train", "test", "train"});
+  const EvaluationReport r = EvaluateModel(m, t);
+  ASSERT_EQ(r.split_names, std::vector<std::string>({"train", "test"}));
+  EXPECT_NEAR(r.split_metrics[0][0].mse, 1.0, 1e-9);
+  EXPECT_NEAR(r.split_metrics[1][0].mse, 4.0, 1e-9);
+  EXPECT_EQ(r.split_metrics[0][0].count, 2);
+}
+
 TEST(ModelHelpers, UnitsAndHashes) {
   EXPECT_EQ(UnitFromColumnName("shaft_speed_rps"), "rps");
   EXPECT_EQ(UnitFromColumnName("torque_nm"), "nm");

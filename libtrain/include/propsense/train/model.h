@@ -111,6 +111,10 @@ struct EvaluationReport {
   Eigen::Index rows_used = 0;
   Eigen::Index rows_without_history = 0;
   Eigen::Index rows_extrapolating = 0;
+  // When the table has a text column `split` (train / validation / test): the same measures per
+  // split value, in the order first seen.
+  std::vector<std::string> split_names;
+  std::vector<std::vector<RegressionMetrics>> split_metrics;
 };
 // Predicts and compares with the table's output columns (which must be present).
 EvaluationReport EvaluateModel(const Model& model, const Table& table,
