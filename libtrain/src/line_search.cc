@@ -10,7 +10,7 @@ namespace propsense::train {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Golden-section ratio tau = (sqrt(5) - 1) / 2 (Scales 1985 §2.2; MATLAB srchgol's 0.618).
+// Golden-section ratio tau = (sqrt(5) - 1) / 2 (golden-section search; MATLAB srchgol's 0.618).
 constexpr double kTau = 0.6180339887498949;
 
 // E(x + a d) and dE/da = grad E(x + a d) . d, with the work vectors of the caller.
@@ -90,7 +90,9 @@ struct Search {
 // srchcha: Charalambous (1992). Interval location by doubling the step until the minimum is
 // bracketed, then sectioning with safeguarded cubic interpolation (new point at least
 // gamma*(b-a) from either end) until the sufficient-decrease (alpha) and curvature
-// |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol.
+// |E'(a)| <= beta |E'(0)| conditions hold or the interval is shorter than tol. (The bracketing
+// and sectioning logic is the one Fletcher 1987 ch. 2 and Nocedal & Wright 2006 ch. 3
+// also describe.)
 Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0, double dphi0,
                     double initial_step) {
   const double tol = o.delta / o.scale_tolerance;
@@ -121,8 +123,9 @@ Search Charalambous(LineFunction& line, const LineSearchOptions& o, double phi0,
     b *= 2.0;
   }
   if (!bracketed) return {lo, f_lo};
-  // Sectioning.
-  while (evaluations < o.max_iterations && std::abs(hi - lo) >= tol) {
+  // Sectioning. The tol test only ends the search once some decrease was found (lo > 0);
+  // until then the interval keeps shrinking towards 0 (up to max_iterations evaluations).
+  while (evaluations < o.max_iterations && (std::abs(hi - lo) >= tol || lo == 0.0)) {
     const double left = std::min(lo, hi), right = std::max(lo, hi);
     const double width = right - left;
     double c = std::isfinite(f_hi) && std::isfinite(d_hi)
@@ -269,7 +272,8 @@ Search GoldenSection(LineFunction& line, const LineSearchOptions& o, double phi0
   double x1 = hi - kTau * (hi - lo), x2 = lo + kTau * (hi - lo);
   double f1 = line.Value(x1), f2 = line.Value(x2);
   evaluations += 2;
-  while (hi - lo >= tol && evaluations < o.max_iterations) {
+  // As in srchcha, the tol test only ends the search once a point below E(0) is known.
+  while ((hi - lo >= tol || !(std::min(f1, f2) < f_best)) && evaluations < o.max_iterations) {
     if (f1 <= f2) {  // ties (two non-finite points too) shrink towards the start
       hi = x2, x2 = x1, f2 = f1;
       x1 = hi - kTau * (hi - lo);
@@ -308,8 +312,8 @@ Search Brent(LineFunction& line, const LineSearchOptions& o, double phi0, double
   double step = 0.0, step_before = 0.0;
   while (evaluations < o.max_iterations) {
     const double middle = 0.5 * (lo + hi);
-    const double tol1 = 0.5 * tol;  // absolute tolerance on the step length
-    if (std::abs(xb - middle) <= 2.0 * tol1 - 0.5 * (hi - lo)) break;
+    const double tol1 = fb < phi0 ? 0.5 * tol : 0.5 * std::min(tol, 0.25 * (hi - lo));
+    if (fb < phi0 && std::abs(xb - middle) <= 2.0 * tol1 - 0.5 * (hi - lo)) break;
     bool parabolic = false;
     if (std::abs(step_before) > tol1) {
       // Parabola through (v, fv), (w, fw), (xb, fb).
