@@ -52,12 +52,23 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
 
   Eigen::Index widest = spec_.num_inputs;
   for (const LayerLayout& layer : layout_) widest = std::max<Eigen::Index>(widest, layer.rows);
-  block_size_ = std::clamp<Eigen::Index>(kBlockDoubles / widest, 8, 1024);
-  block_size_ = std::min(block_size_, inputs_.cols());
+  AllocateWorkspace(std::clamp<Eigen::Index>(kBlockDoubles / widest, 8, 1024));
+}
+
+void NetworkObjective::set_block_size(Eigen::Index samples) {
+  if (samples < 1) {
+    throw InputError("network objective: block size must be >= 1, got " + std::to_string(samples));
+  }
+  AllocateWorkspace(samples);
+}
+
+void NetworkObjective::AllocateWorkspace(Eigen::Index block_size) {
+  block_size_ = std::min(block_size, inputs_.cols());
   const Eigen::Index jacobian_columns =
       std::max<Eigen::Index>(1, kBlockDoubles / (num_parameters_ * spec_.num_outputs));
   jacobian_block_size_ = std::min(jacobian_columns, block_size_);
-
+  activations_.clear();
+  deltas_.clear();
   for (const LayerLayout& layer : layout_) {
     activations_.emplace_back(layer.rows, block_size_);
     deltas_.emplace_back(layer.rows, block_size_);

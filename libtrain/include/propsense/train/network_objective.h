@@ -53,12 +53,16 @@ class NetworkObjective final : public LeastSquaresFunction {
   double last_mse() const { return last_mse_; }
   // Samples per block of the batched passes (chosen at construction from the layer widths).
   Eigen::Index block_size() const { return block_size_; }
+  // Re-sizes the workspace for blocks of `samples` columns (>= 1; capped at num_samples()).
+  // Allocates; for tests and tuning, never needed for correctness.
+  void set_block_size(Eigen::Index samples);
   // The residual vector whose Jacobian the normal equations describe: (1 - r)^(1/2) (y - t) in
   // sample-major order (outputs of sample 0, then sample 1, ...), followed, when r > 0, by the
   // P pseudo-residuals (r m / P)^(1/2) w. For checks and tests; allocates.
   void Residuals(const Eigen::Ref<const Vector>& x, Vector* residuals) const;
 
  private:
+  void AllocateWorkspace(Eigen::Index block_size);
   // Forward pass of columns [begin, begin + count) into activations_; returns nothing.
   void Forward(const double* x, Eigen::Index begin, Eigen::Index count);
   // Output error of the current block into error_ and the block's sum of squared errors.

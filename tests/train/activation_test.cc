@@ -1,0 +1,137 @@
+#include "propsense/train/activation.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace propsense::train {
+namespace {
+
+const std::vector<Activation> kAll = {Activation::kTanh, Activation::kLogistic,
+                                      Activation::kLinear, Activation::kRelu,
+                                      Activation::kElliott};
+
+// Distance in units of the last place of `truth`.
+double UlpError(double value, double truth) {
+  if (value == truth) return 0.0;
+  const double ulp = std::nextafter(std::abs(truth), std::numeric_limits<double>::infinity()) -
+                     std::abs(truth);
+  return std::abs(value - truth) / ulp;
+}
+
+TEST(Activation, NamesRoundTripAndAliasesAreAccepted) {
+  for (Activation a : kAll) EXPECT_EQ(ActivationFromString(ToString(a)), a);
+  EXPECT_EQ(ToString(Activation::kTanh), "tansig");
+  EXPECT_EQ(ToString(Activation::kLogistic), "logsig");
+  EXPECT_EQ(ToString(Activation::kLinear), "purelin");
+  EXPECT_EQ(ActivationFromString("tanh"), Activation::kTanh);
+  EXPECT_EQ(ActivationFromString("sigmoid"), Activation::kLogistic);
+  EXPECT_EQ(ActivationFromString("logistic"), Activation::kLogistic);
+  EXPECT_EQ(ActivationFromString("identity"), Activation::kLinear);
+  EXPECT_EQ(ActivationFromString("linear"), Activation::kLinear);
+  EXPECT_EQ(ActivationFromString("poslin"), Activation::kRelu);
+  EXPECT_EQ(ActivationFromString("elliot"), Activation::kElliott);
+  EXPECT_FALSE(ActivationFromString("softmax").has_value());
+  EXPECT_FALSE(ActivationFromString("").has_value());
+}
+
+TEST(Activation, ScalarDerivativesMatchCentralDifferences) {
+  const double h = 1e-6;
+  for (Activation a : kAll) {
+    for (double z : {-3.1, -0.7, -0.05, 0.3, 1.2, 4.5}) {
+      const double numeric = (ActivationValue(a, z + h) - ActivationValue(a, z - h)) / (2 * h);
+      EXPECT_NEAR(ActivationDerivative(a, z), numeric, 1e-8) << ToString(a) << " at " << z;
+    }
+  }
+}
+
+TEST(Activation, ScalarValuesMatchTheirDefinitions) {
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kTanh, 0.8), std::tanh(0.8));
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kLogistic, 0.0), 0.5);
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kLogistic, 2.0), 1.0 / (1.0 + std::exp(-2.0)));
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kLinear, -2.5), -2.5);
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kRelu, -2.5), 0.0);
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kRelu, 2.5), 2.5);
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kElliott, 3.0), 0.75);
+  EXPECT_DOUBLE_EQ(ActivationValue(Activation::kElliott, -1.0), -0.5);
+}
+
+TEST(Activation, BlockApplicationMatchesScalarValuesForEveryActivation) {
+  // 3 x 131 values: more than one vectorised chunk plus a ragged tail.
+  Matrix z(3, 131);
+  for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] = -6.0 + 12.0 * i / (z.size() - 1.0);
+  for (Activation a : kAll) {
+    Matrix f = z;
+    ApplyActivation(a, f);
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      const double truth = ActivationValue(a, z.data()[i]);
+      EXPECT_NEAR(f.data()[i], truth, 4e-16 * std::max(1.0, std::abs(truth)))
+          << ToString(a) << " at " << z.data()[i];
+    }
+  }
+}
+
+TEST(Activation, BlockApplicationWorksOnNonContiguousBlocks) {
+  Matrix z = Matrix::Constant(5, 4, 0.4);
+  ApplyActivation(Activation::kTanh, z.topRows(3));
+  EXPECT_NEAR(z(0, 0), std::tanh(0.4), 1e-15);
+  EXPECT_NEAR(z(2, 3), std::tanh(0.4), 1e-15);
+  EXPECT_EQ(z(3, 0), 0.4);
+  EXPECT_EQ(z(4, 3), 0.4);
+}
+
+TEST(Activation, DerivativeFromOutputsEqualsDerivativeAtInputs) {
+  Matrix z(2, 37);
+  for (Eigen::Index i = 0; i < z.size(); ++i) z.data()[i] = -4.3 + 0.117 * static_cast<double>(i);
+  for (Activation a : kAll) {
+    Matrix f = z;
+    ApplyActivation(a, f);
+    Matrix deltas = Matrix::Constant(2, 37, 1.5);
+    MultiplyByDerivative(a, f, deltas);
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      EXPECT_NEAR(deltas.data()[i], 1.5 * ActivationDerivative(a, z.data()[i]), 1e-14)
+          << ToString(a) << " at " << z.data()[i];
+    }
+  }
+}
+
+TEST(FastTanh, IsWithinStatedUlpOfStdTanhOverTheWholeRange) {
+  std::vector<double> x;
+  for (int i = -400000; i <= 400000; ++i) x.push_back(i * 5e-5);  // dense on [-20, 20]
+  for (double m = 1e-300; m < 1e3; m *= 1.07) {                    // every magnitude
+    x.push_back(m);
+    x.push_back(-m);
+  }
+  for (double edge : {0.625, std::nextafter(0.625, 0.0), 19.06, 19.1, 22.0, 700.0, 1e300}) {
+    x.push_back(edge);
+    x.push_back(-edge);
+  }
+  std::vector<double> y = x;
+  FastTanh(y.data(), static_cast<Eigen::Index>(y.size()));
+  double worst = 0.0;
+  double worst_at = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double error = UlpError(y[i], std::tanh(x[i]));
+    if (error > worst) {
+      worst = error;
+      worst_at = x[i];
+    }
+  }
+  EXPECT_LE(worst, kFastTanhMaxUlp) << "worst at x = " << worst_at;
+  RecordProperty("max_ulp", std::to_string(worst));
+}
+
+TEST(FastTanh, IsOddAndHandlesSpecialValues) {
+  EXPECT_EQ(FastTanh(0.0), 0.0);
+  EXPECT_TRUE(std::signbit(FastTanh(-0.0)));
+  EXPECT_EQ(FastTanh(std::numeric_limits<double>::infinity()), 1.0);
+  EXPECT_EQ(FastTanh(-std::numeric_limits<double>::infinity()), -1.0);
+  EXPECT_TRUE(std::isnan(FastTanh(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_EQ(FastTanh(40.0), 1.0);
+  for (double v : {1e-8, 0.3, 0.7, 2.0, 9.0}) EXPECT_EQ(FastTanh(-v), -FastTanh(v));
+}
+
+}  // namespace
+}  // namespace propsense::train

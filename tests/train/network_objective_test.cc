@@ -1,0 +1,248 @@
+#include "propsense/train/network_objective.h"
+
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "propsense/train/error.h"
+#include "propsense/train/gradient_check.h"
+
+namespace propsense::train {
+namespace {
+
+const std::vector<Activation> kAll = {Activation::kTanh, Activation::kLogistic,
+                                      Activation::kLinear, Activation::kRelu,
+                                      Activation::kElliott};
+
+Matrix RandomMatrix(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) {
+    m.data()[i] = -1.0 + 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  }
+  return m;
+}
+
+struct Case {
+  NetworkSpec spec;
+  double regularization = 0.0;
+  std::string name;
+};
+
+// Every activation (hidden, and as output), 1-3 hidden layers, shortcut on/off, r = 0 and 0.2.
+std::vector<Case> AllCases() {
+  std::vector<Case> cases;
+  const std::vector<std::vector<int>> depths = {{4}, {4, 3}, {3, 4, 2}};
+  for (Activation hidden : kAll) {
+    for (Activation output : {Activation::kLinear, hidden}) {
+      for (const std::vector<int>& sizes : depths) {
+        for (bool shortcut : {false, true}) {
+          for (double r : {0.0, 0.2}) {
+            Case c;
+            c.spec.num_inputs = 3;
+            c.spec.hidden_sizes = sizes;
+            c.spec.num_outputs = 2;
+            c.spec.hidden_activations.assign(sizes.size(), hidden);
+            c.spec.output_activation = output;
+            c.spec.shortcut = shortcut;
+            c.regularization = r;
+            c.name = c.spec.ToString() + " r=" + std::to_string(r);
+            cases.push_back(c);
+          }
+        }
+      }
+    }
+  }
+  return cases;
+}
+
+Vector InitialParameters(const NetworkSpec& spec, std::uint64_t seed) {
+  Vector x;
+  InitializeParameters(spec, {Initialization::kUniform, 0.9, seed}, &x);
+  return x;
+}
+
+NetworkObjective MakeObjective(const Case& c, Eigen::Index samples, std::uint64_t seed) {
+  return NetworkObjective(c.spec, RandomMatrix(c.spec.num_inputs, samples, seed),
+                          RandomMatrix(c.spec.num_outputs, samples, seed + 1), c.regularization);
+}
+
+TEST(NetworkObjective, GradientMatchesCentralDifferencesForEveryConfiguration) {
+  std::uint64_t seed = 100;
+  for (const Case& c : AllCases()) {
+    NetworkObjective objective = MakeObjective(c, 11, seed);
+    objective.set_block_size(4);  // several blocks and a ragged last one
+    const Vector x = InitialParameters(c.spec, seed++);
+    const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
+    EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
+  }
+}
+
+TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConfiguration) {
+  std::uint64_t seed = 500;
+  for (const Case& c : AllCases()) {
+    NetworkObjective objective = MakeObjective(c, 9, seed);
+    const Vector x = InitialParameters(c.spec, seed++);
+    const ResidualFunction residuals = [&objective](const Eigen::Ref<const Vector>& p, Vector* r) {
+      objective.Residuals(p, r);
+    };
+    const NormalEquationsCheckResult check =
+        CheckNormalEquations(objective, residuals, x, {1e-6, 1e-7});
+    EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
+  }
+}
+
+TEST(NetworkObjective, CostIsTheRegularisedMeanSquaredErrorOfThePredictions) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {6};
+  spec.num_outputs = 2;
+  const Matrix inputs = RandomMatrix(2, 1500, 1);
+  const Matrix targets = RandomMatrix(2, 1500, 2);
+  const double r = 0.3;
+  NetworkObjective objective(spec, inputs, targets, r);
+  const Vector x = InitialParameters(spec, 3);
+  Network net(spec);
+  net.set_parameters(x);
+  Matrix y;
+  net.Predict(inputs, &y);
+  const double mse = (y - targets).squaredNorm() / 3000.0;
+  const double msw = x.squaredNorm() / static_cast<double>(x.size());
+  double cost = 0.0;
+  ASSERT_TRUE(objective.Evaluate(x, &cost, nullptr));
+  EXPECT_NEAR(cost, (1 - r) * mse + r * msw, 1e-14);  // MATLAB performParam.regularization
+  EXPECT_NEAR(objective.last_mse(), mse, 1e-14);
+  EXPECT_EQ(objective.num_residuals(), 3000);
+  EXPECT_EQ(objective.num_samples(), 1500);
+}
+
+TEST(NetworkObjective, NormalEquationsAreConsistentWithCostAndGradient) {
+  for (double r : {0.0, 0.25}) {
+    NetworkSpec spec;
+    spec.num_inputs = 2;
+    spec.hidden_sizes = {5, 3};
+    spec.num_outputs = 2;
+    spec.shortcut = true;
+    NetworkObjective objective(spec, RandomMatrix(2, 700, 4), RandomMatrix(2, 700, 5), r);
+    const Vector x = InitialParameters(spec, 6);
+    double cost = 0.0;
+    Vector gradient;
+    ASSERT_TRUE(objective.Evaluate(x, &cost, &gradient));
+    double sum_squares = 0.0;
+    Vector jt_r;
+    Matrix jt_j;
+    ASSERT_TRUE(objective.EvaluateNormalEquations(x, &sum_squares, &jt_r, &jt_j));
+    const double m = static_cast<double>(objective.num_residuals());
+    EXPECT_NEAR(sum_squares / m, cost, 1e-13);
+    EXPECT_LT((2.0 / m * jt_r - gradient).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_EQ((jt_j - jt_j.transpose()).cwiseAbs().maxCoeff(), 0.0);  // exactly symmetric
+    const Eigen::SelfAdjointEigenSolver<Matrix> eigen(jt_j);
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-10 * eigen.eigenvalues().maxCoeff());
+  }
+}
+
+TEST(NetworkObjective, BlockSizeDoesNotChangeTheResult) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {10};
+  spec.num_outputs = 1;
+  NetworkObjective objective(spec, RandomMatrix(2, 2049, 7), RandomMatrix(1, 2049, 8));
+  const Vector x = InitialParameters(spec, 9);
+  double cost_default = 0.0;
+  Vector gradient_default;
+  objective.Evaluate(x, &cost_default, &gradient_default);
+  for (Eigen::Index block : {1, 7, 64, 5000}) {
+    objective.set_block_size(block);
+    double cost = 0.0;
+    Vector gradient;
+    objective.Evaluate(x, &cost, &gradient);
+    EXPECT_NEAR(cost, cost_default, 1e-14) << block;
+    EXPECT_LT((gradient - gradient_default).cwiseAbs().maxCoeff(), 1e-14) << block;
+  }
+}
+
+// One sample's cost as a DifferentiableFunction, to check EvaluateSample with central differences.
+class SampleCost final : public DifferentiableFunction {
+ public:
+  SampleCost(NetworkObjective* objective, Eigen::Index sample)
+      : objective_(objective), sample_(sample) {}
+  Eigen::Index num_parameters() const override { return objective_->num_parameters(); }
+  bool Evaluate(const Eigen::Ref<const Vector>& x, double* cost, Vector* gradient) override {
+    return objective_->EvaluateSample(x, sample_, cost, gradient);
+  }
+
+ private:
+  NetworkObjective* objective_;
+  Eigen::Index sample_;
+};
+
+TEST(NetworkObjective, SampleGradientMatchesCentralDifferencesAndAveragesToTheBatch) {
+  std::uint64_t seed = 900;
+  for (const Case& c : AllCases()) {
+    if (c.spec.hidden_sizes.size() == 2) continue;  // 1 and 3 hidden layers suffice here
+    NetworkObjective objective = MakeObjective(c, 6, seed);
+    const Vector x = InitialParameters(c.spec, seed++);
+    SampleCost sample(&objective, 4);
+    const GradientCheckResult check = CheckGradient(sample, x, {1e-6, 1e-7});
+    EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
+
+    double mean_cost = 0.0;
+    Vector mean_gradient = Vector::Zero(x.size());
+    for (Eigen::Index s = 0; s < 6; ++s) {
+      double cost = 0.0;
+      Vector gradient;
+      ASSERT_TRUE(objective.EvaluateSample(x, s, &cost, &gradient));
+      mean_cost += cost / 6.0;
+      mean_gradient += gradient / 6.0;
+    }
+    double batch_cost = 0.0;
+    Vector batch_gradient;
+    ASSERT_TRUE(objective.Evaluate(x, &batch_cost, &batch_gradient));
+    EXPECT_NEAR(mean_cost, batch_cost, 1e-14) << c.name;
+    EXPECT_LT((mean_gradient - batch_gradient).cwiseAbs().maxCoeff(), 1e-14) << c.name;
+  }
+}
+
+TEST(NetworkObjective, RejectsInconsistentDataWithAClearMessage) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {3};
+  spec.num_outputs = 1;
+  auto message = [&](const Matrix& in, const Matrix& out, double r) {
+    try {
+      NetworkObjective objective(spec, in, out, r);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(Matrix::Zero(3, 5), Matrix::Zero(1, 5), 0).find("num_inputs"), std::string::npos);
+  EXPECT_NE(message(Matrix::Zero(2, 5), Matrix::Zero(2, 5), 0).find("num_outputs"), std::string::npos);
+  EXPECT_NE(message(Matrix::Zero(2, 5), Matrix::Zero(1, 4), 0).find("samples"), std::string::npos);
+  EXPECT_NE(message(Matrix::Zero(2, 0), Matrix::Zero(1, 0), 0).find("no samples"), std::string::npos);
+  EXPECT_NE(message(Matrix::Zero(2, 5), Matrix::Zero(1, 5), 1.5).find("regularization"),
+            std::string::npos);
+  NetworkObjective objective(spec, Matrix::Zero(2, 5), Matrix::Zero(1, 5));
+  double cost = 0.0;
+  EXPECT_THROW(objective.EvaluateSample(Vector::Zero(13), 5, &cost, nullptr), InputError);
+}
+
+TEST(NetworkObjective, ReportsNonFiniteCost) {
+  NetworkSpec spec;
+  spec.num_inputs = 1;
+  spec.hidden_sizes = {2};
+  spec.num_outputs = 1;
+  NetworkObjective objective(spec, Matrix::Ones(1, 3), Matrix::Ones(1, 3));
+  Vector x = Vector::Zero(7);
+  x(6) = std::numeric_limits<double>::infinity();  // output bias
+  double cost = 0.0;
+  Vector gradient;
+  EXPECT_FALSE(objective.Evaluate(x, &cost, &gradient));
+}
+
+}  // namespace
+}  // namespace propsense::train
