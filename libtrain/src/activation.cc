@@ -6,9 +6,6 @@
 namespace propsense::train {
 namespace {
 
-constexpr Eigen::Index kChunk = 256;
-using Chunk = Eigen::Array<double, kChunk, 1>;
-using ChunkMap = Eigen::Map<Chunk, Eigen::Unaligned>;
 
 // Cephes tanh.c (S. L. Moshier) rational approximation for |x| < 0.625:
 //   tanh x = x + x^3 P(x^2) / Q(x^2).
@@ -20,35 +17,52 @@ constexpr double kTanhQ1 = 2.23548839060100448583e3;
 constexpr double kTanhQ2 = 4.84406305325125486048e3;
 constexpr double kTanhSmall = 0.625;
 
-// tanh of one full chunk, in place. Both branches are evaluated for every lane (branch-free,
-// vectorised); one division per element: |x| < 0.625: (x Q + x z P) / Q, else
-// sign(x) (1 - e) / (1 + e) with e = exp(-2|x|) (tanh identity).
-void TanhChunk(ChunkMap x) {
-  const Chunk z = x.square();
-  const Chunk e = (-2.0 * x.abs()).exp();
-  const Chunk p = ((kTanhP0 * z + kTanhP1) * z + kTanhP2) * z;
-  const Chunk q = ((z + kTanhQ0) * z + kTanhQ1) * z + kTanhQ2;
-  const Eigen::Array<bool, kChunk, 1> small = x.abs() < kTanhSmall;
-  const Chunk numerator = small.select(x * (q + p), (x < 0.0).select(e - 1.0, 1.0 - e));
-  const Chunk denominator = small.select(q, 1.0 + e);
-  x = numerator / denominator;
-}
+// Cephes exp.c (S. L. Moshier) Pade coefficients and the split ln 2 = C1 + C2.
+constexpr double kExpP0 = 1.26177193074810590878e-4;
+constexpr double kExpP1 = 3.02994407707441961300e-2;
+constexpr double kExpP2 = 9.99999999999999999910e-1;
+constexpr double kExpQ0 = 3.00198505138664455042e-6;
+constexpr double kExpQ1 = 2.52448340349684104192e-3;
+constexpr double kExpQ2 = 2.27265548208155028766e-1;
+constexpr double kExpQ3 = 2.00000000000000000009e0;
+constexpr double kExpC1 = 6.93145751953125e-1;
+constexpr double kExpC2 = 1.42860682030941723212e-6;
+constexpr double kLog2e = 1.4426950408889634073599;
 
-void LogisticChunk(ChunkMap x) { x = 1.0 / (1.0 + (-x).exp()); }
+#define PROPSENSE_TANH_NAME TanhSse2
+#define PROPSENSE_TANH_TARGET "sse2"
+#define PROPSENSE_TANH_WIDTH 2
+#include "internal/tanh_kernel.inc"
+#undef PROPSENSE_TANH_NAME
+#undef PROPSENSE_TANH_TARGET
+#undef PROPSENSE_TANH_WIDTH
 
-template <typename ChunkFunction>
-void ForEachChunk(double* values, Eigen::Index count, ChunkFunction function) {
-  Eigen::Index i = 0;
-  for (; i + kChunk <= count; i += kChunk) function(ChunkMap(values + i));
-  if (i < count) {
-    // Tail: pad a stack chunk with zeros so the same vectorised kernel runs.
-    Chunk tail = Chunk::Zero();
-    const Eigen::Index rest = count - i;
-    std::copy(values + i, values + count, tail.data());
-    function(ChunkMap(tail.data()));
-    std::copy(tail.data(), tail.data() + rest, values + i);
-  }
+#define PROPSENSE_TANH_NAME TanhAvx2
+#define PROPSENSE_TANH_TARGET "avx2"
+#define PROPSENSE_TANH_WIDTH 4
+#include "internal/tanh_kernel.inc"
+#undef PROPSENSE_TANH_NAME
+#undef PROPSENSE_TANH_TARGET
+#undef PROPSENSE_TANH_WIDTH
+
+#define PROPSENSE_TANH_NAME TanhAvx512
+#define PROPSENSE_TANH_TARGET "avx512f"
+#define PROPSENSE_TANH_WIDTH 8
+#include "internal/tanh_kernel.inc"
+#undef PROPSENSE_TANH_NAME
+#undef PROPSENSE_TANH_TARGET
+#undef PROPSENSE_TANH_WIDTH
+
+using TanhKernel = void (*)(double*, Eigen::Index);
+
+// The widest kernel this CPU runs (results are bit-identical across kernels).
+TanhKernel SelectTanhKernel() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return TanhAvx512;
+  if (__builtin_cpu_supports("avx2")) return TanhAvx2;
+  return TanhSse2;
 }
+const TanhKernel kTanhKernel = SelectTanhKernel();
 
 bool IsContiguous(const Eigen::Ref<const Matrix>& m) {
   return m.cols() <= 1 || m.outerStride() == m.rows();
@@ -107,7 +121,31 @@ double ActivationDerivative(Activation activation, double z) {
   return 1.0;
 }
 
-void FastTanh(double* values, Eigen::Index count) { ForEachChunk(values, count, TanhChunk); }
+void FastTanh(double* values, Eigen::Index count) { kTanhKernel(values, count); }
+
+bool FastTanhKernelSupported(int kernel) {
+  __builtin_cpu_init();
+  if (kernel == 0) return true;
+  if (kernel == 1) return __builtin_cpu_supports("avx2");
+  if (kernel == 2) return __builtin_cpu_supports("avx512f");
+  return false;
+}
+
+std::string_view FastTanhKernelName() {
+  if (kTanhKernel == TanhAvx512) return "avx512f";
+  if (kTanhKernel == TanhAvx2) return "avx2";
+  return "sse2";
+}
+
+void FastTanhWithKernel(int kernel, double* values, Eigen::Index count) {
+  if (kernel == 2) {
+    TanhAvx512(values, count);
+  } else if (kernel == 1) {
+    TanhAvx2(values, count);
+  } else {
+    TanhSse2(values, count);
+  }
+}
 
 double FastTanh(double x) {
   FastTanh(&x, 1);
@@ -118,7 +156,7 @@ void ApplyActivation(Activation activation, double* values, Eigen::Index count) 
   Eigen::Map<Eigen::ArrayXd> v(values, count);
   switch (activation) {
     case Activation::kTanh: FastTanh(values, count); return;
-    case Activation::kLogistic: ForEachChunk(values, count, LogisticChunk); return;
+    case Activation::kLogistic: v = 1.0 / (1.0 + (-v).exp()); return;
     case Activation::kLinear: return;
     case Activation::kRelu: v = v.max(0.0); return;
     case Activation::kElliott: v = v / (1.0 + v.abs()); return;

@@ -135,3 +135,25 @@ TEST(FastTanh, IsOddAndHandlesSpecialValues) {
 
 }  // namespace
 }  // namespace propsense::train
+
+namespace propsense::train {
+namespace {
+
+TEST(FastTanh, EveryInstructionSetKernelGivesBitIdenticalResults) {
+  std::vector<double> x;
+  for (int i = -5003; i <= 5003; ++i) x.push_back(i * 3.3e-3);  // odd count: ragged tails
+  std::vector<double> reference = x;
+  FastTanhWithKernel(0, reference.data(), static_cast<Eigen::Index>(reference.size()));
+  for (int kernel : {1, 2}) {
+    if (!FastTanhKernelSupported(kernel)) continue;
+    std::vector<double> y = x;
+    FastTanhWithKernel(kernel, y.data(), static_cast<Eigen::Index>(y.size()));
+    EXPECT_EQ(y, reference) << "kernel " << kernel;
+  }
+  std::vector<double> dispatched = x;
+  FastTanh(dispatched.data(), static_cast<Eigen::Index>(dispatched.size()));
+  EXPECT_EQ(dispatched, reference) << FastTanhKernelName();
+}
+
+}  // namespace
+}  // namespace propsense::train

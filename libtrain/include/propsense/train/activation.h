@@ -42,6 +42,11 @@ void MultiplyByDerivative(Activation activation, const Eigen::Ref<const Matrix>&
 inline constexpr double kFastTanhMaxUlp = 4.0;
 void FastTanh(double* values, Eigen::Index count);
 double FastTanh(double x);
+// The kernel FastTanh dispatches to on this CPU: "sse2", "avx2" or "avx512f" (chosen at start-up;
+// all give bit-identical results). Kernel 0 = sse2, 1 = avx2, 2 = avx512f; for tests.
+std::string_view FastTanhKernelName();
+bool FastTanhKernelSupported(int kernel);
+void FastTanhWithKernel(int kernel, double* values, Eigen::Index count);  // kernel must be supported
 
 // Flat versions of ApplyActivation / MultiplyByDerivative on count contiguous doubles (the hot
 // path of the network objective).

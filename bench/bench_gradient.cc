@@ -1,0 +1,180 @@
+// Full-batch gradient throughput of the network objective (the trainers' hot path), one thread.
+//
+//   bench_gradient [--rows 1000,10000,100000] [--hidden 10,30] [--seconds 1.0] [--linear-growth]
+//
+// For each 2-H-1 tansig/purelin net and row count it prints samples x epochs per second of
+// NetworkObjective::Evaluate(x, &cost, &gradient), the useful GEMM flop rate and its fraction of
+// the attainable rate measured by a GEMM probe (Eigen 384^3 dgemm) in the same run. Lines starting
+// with "RESULT" are parsed by scripts/bench_peers.py. --linear-growth adds the cost per epoch
+// and row for 1k..1M rows of the 2-10-1 net (should stay within 20 %).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "propsense/train/network.h"
+#include "propsense/train/network_objective.h"
+
+namespace {
+
+using propsense::train::InitializationOptions;
+using propsense::train::Matrix;
+using propsense::train::NetworkObjective;
+using propsense::train::NetworkSpec;
+using propsense::train::Vector;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::vector<long> ParseList(const std::string& text) {
+  std::vector<long> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) values.push_back(std::stol(item));
+  return values;
+}
+
+// Attainable double-precision flop rate of this machine for this build: a square Eigen GEMM.
+double GemmProbeFlops(double seconds) {
+  const Eigen::Index n = 384;
+  Matrix a = Matrix::Random(n, n);
+  Matrix b = Matrix::Random(n, n);
+  Matrix c = Matrix::Zero(n, n);
+  double best = 0.0;
+  const Clock::time_point start = Clock::now();
+  while (Seconds(start) < seconds) {
+    const Clock::time_point t = Clock::now();
+    c.noalias() += a * b;
+    best = std::max(best, 2.0 * n * n * n / Seconds(t));
+  }
+  if (c(0, 0) == 12345.678) std::printf("#");
+  return best;
+}
+
+// Synthetic smooth regression data: y = sin(2 x1) cos(x2), inputs uniform in [-1, 1].
+void MakeData(Eigen::Index rows, Matrix* inputs, Matrix* targets) {
+  std::mt19937_64 rng(2024);
+  inputs->resize(2, rows);
+  targets->resize(1, rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const double x1 = -1.0 + 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const double x2 = -1.0 + 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    (*inputs)(0, i) = x1;
+    (*inputs)(1, i) = x2;
+    (*targets)(0, i) = std::sin(2.0 * x1) * std::cos(x2);
+  }
+}
+
+struct Measurement {
+  double samples_per_second = 0.0;
+  double seconds_per_epoch = 0.0;
+  double flops_per_sample = 0.0;
+};
+
+Measurement Measure(int hidden, Eigen::Index rows, double seconds) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {hidden};
+  spec.num_outputs = 1;
+  Matrix inputs;
+  Matrix targets;
+  MakeData(rows, &inputs, &targets);
+  NetworkObjective objective(spec, inputs, targets);
+  Vector x;
+  propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
+  Vector gradient(x.size());
+  double cost = 0.0;
+  objective.Evaluate(x, &cost, &gradient);  // warm-up
+  // Best of several timed batches (the machine is shared): each batch runs >= 0.1 s.
+  double best_epoch = 1e300;
+  const Clock::time_point start = Clock::now();
+  while (Seconds(start) < seconds) {
+    const Clock::time_point t = Clock::now();
+    long epochs = 0;
+    do {
+      objective.Evaluate(x, &cost, &gradient);
+      ++epochs;
+    } while (Seconds(t) < 0.1);
+    best_epoch = std::min(best_epoch, Seconds(t) / static_cast<double>(epochs));
+  }
+  if (!std::isfinite(cost)) std::printf("# non-finite cost\n");
+  Measurement m;
+  m.seconds_per_epoch = best_epoch;
+  m.samples_per_second = static_cast<double>(rows) / best_epoch;
+  // Useful GEMM flops per sample: forward W x (2 H n_in + 2 H), weight gradients (same),
+  // back-propagated hidden delta (2 H).
+  m.flops_per_sample = 2.0 * (2.0 * hidden * 2 + 2.0 * hidden) + 2.0 * hidden;
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long> rows = {1000, 10000, 100000};
+  std::vector<long> hidden = {10, 30};
+  double seconds = 1.0;
+  bool linear_growth = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--rows") {
+      rows = ParseList(next());
+    } else if (arg == "--hidden") {
+      hidden = ParseList(next());
+    } else if (arg == "--seconds") {
+      seconds = std::stod(next());
+    } else if (arg == "--linear-growth") {
+      linear_growth = true;
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", arg.c_str());
+      return 2;
+    }
+  }
+  Eigen::setNbThreads(1);
+  const double peak = GemmProbeFlops(std::max(0.3, seconds / 2));
+  std::printf("# Eigen SIMD: %s; GEMM probe (384^3 dgemm, 1 thread): %.2f GFLOP/s\n",
+              Eigen::SimdInstructionSetsInUse(), peak * 1e-9);
+  std::printf("RESULT impl=gemm_probe gflops=%.4f\n", peak * 1e-9);
+  std::printf("%-8s %9s %16s %12s %10s %9s\n", "net", "rows", "samples*epoch/s", "ns/sample",
+              "GFLOP/s", "of probe");
+  for (long h : hidden) {
+    for (long n : rows) {
+      const Measurement m = Measure(static_cast<int>(h), n, seconds);
+      const double flops = m.samples_per_second * m.flops_per_sample;
+      std::printf("2-%ld-1   %9ld %16.4g %12.2f %10.2f %8.1f%%\n", h, n, m.samples_per_second,
+                  1e9 / m.samples_per_second, flops * 1e-9, 100.0 * flops / peak);
+      std::printf("RESULT impl=propsense net=2-%ld-1 rows=%ld samples_per_s=%.6g\n", h, n,
+                  m.samples_per_second);
+    }
+  }
+  if (linear_growth) {
+    std::printf("# linear growth, 2-10-1: cost per epoch and row\n");
+    double first = 0.0;
+    double worst = 0.0;
+    for (long n : {1000L, 10000L, 100000L, 1000000L}) {
+      const Measurement m = Measure(10, n, seconds);
+      const double per_row = m.seconds_per_epoch / static_cast<double>(n);
+      if (first == 0.0) first = per_row;
+      worst = std::max(worst, std::abs(per_row / first - 1.0));
+      std::printf("rows %8ld  epoch %.4g s  per row %.3f ns  (x%.3f of 1k)\n", n,
+                  m.seconds_per_epoch, per_row * 1e9, per_row / first);
+    }
+    std::printf("# largest deviation from the 1k per-row cost: %.1f %%\n", 100.0 * worst);
+  }
+  return 0;
+}
