@@ -5,9 +5,55 @@
 #include <string>
 #include <utility>
 
+#include "internal/network_kernels.h"
 #include "propsense/train/error.h"
 
 namespace propsense::train {
+namespace internal {
+namespace {
+
+#define PROPSENSE_KERNEL_SUFFIX Sse2
+#define PROPSENSE_KERNEL_TARGET "sse2"
+#define PROPSENSE_KERNEL_WIDTH 2
+#include "internal/dense_kernel.inc"
+#undef PROPSENSE_KERNEL_SUFFIX
+#undef PROPSENSE_KERNEL_TARGET
+#undef PROPSENSE_KERNEL_WIDTH
+
+#define PROPSENSE_KERNEL_SUFFIX Avx2
+#define PROPSENSE_KERNEL_TARGET "avx2,fma"
+#define PROPSENSE_KERNEL_WIDTH 4
+#include "internal/dense_kernel.inc"
+#undef PROPSENSE_KERNEL_SUFFIX
+#undef PROPSENSE_KERNEL_TARGET
+#undef PROPSENSE_KERNEL_WIDTH
+
+#define PROPSENSE_KERNEL_SUFFIX Avx512
+#define PROPSENSE_KERNEL_TARGET "avx512f"
+#define PROPSENSE_KERNEL_WIDTH 8
+#include "internal/dense_kernel.inc"
+#undef PROPSENSE_KERNEL_SUFFIX
+#undef PROPSENSE_KERNEL_TARGET
+#undef PROPSENSE_KERNEL_WIDTH
+
+DenseKernels Select() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return {DenseAvx512, OuterAvx512, "avx512f"};
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return {DenseAvx2, OuterAvx2, "avx2+fma"};
+  }
+  return {DenseSse2, OuterSse2, "sse2"};
+}
+
+}  // namespace
+
+const DenseKernels& SelectedDenseKernels() {
+  static const DenseKernels kernels = Select();
+  return kernels;
+}
+
+}  // namespace internal
+
 namespace {
 
 using ConstMap = Eigen::Map<const Matrix>;
@@ -49,6 +95,8 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
   }
   layout_ = ComputeLayout(spec_);
   num_parameters_ = spec_.num_parameters();
+  inputs_t_ = inputs_.transpose();
+  targets_t_ = targets_.transpose();
 
   Eigen::Index widest = spec_.num_inputs;
   for (const LayerLayout& layer : layout_) widest = std::max<Eigen::Index>(widest, layer.rows);
@@ -70,12 +118,12 @@ void NetworkObjective::AllocateWorkspace(Eigen::Index block_size) {
   activations_.clear();
   deltas_.clear();
   for (const LayerLayout& layer : layout_) {
-    activations_.emplace_back(layer.rows, block_size_);
-    deltas_.emplace_back(layer.rows, block_size_);
+    activations_.emplace_back(block_size_, layer.rows);
+    deltas_.emplace_back(block_size_, layer.rows);
   }
-  error_.resize(spec_.num_outputs, block_size_);
+  error_.resize(block_size_, spec_.num_outputs);
   gradient_.resize(num_parameters_);
-  jacobian_t_.resize(num_parameters_, spec_.num_outputs * jacobian_block_size_);
+  jacobian_.resize(spec_.num_outputs * jacobian_block_size_, num_parameters_);
   flat_error_.resize(spec_.num_outputs * jacobian_block_size_);
 }
 
@@ -87,63 +135,85 @@ Eigen::Index NetworkObjective::num_samples() const { return inputs_.cols(); }
 const Matrix& NetworkObjective::inputs() const { return inputs_; }
 const Matrix& NetworkObjective::targets() const { return targets_; }
 
+// Internally a block's values are stored neuron by neuron (block_size_ x rows, column-major), so
+// the SIMD kernels run across samples; the transposed copies inputs_t_ / targets_t_ (samples x
+// features) give the same layout for the data. Element-wise steps run column by column.
 void NetworkObjective::Forward(const double* x, Eigen::Index begin, Eigen::Index count) {
-  const ConstMap input(inputs_.data() + begin * inputs_.rows(), inputs_.rows(), count);
+  const internal::DenseKernels& k = internal::SelectedDenseKernels();
+  const Eigen::Index n = inputs_t_.rows();
+  const double* input = inputs_t_.data() + begin;
   for (std::size_t l = 0; l < layout_.size(); ++l) {
     const LayerLayout& layer = layout_[l];
-    const ConstMap w(x + layer.offset, layer.rows, layer.fan_in);
-    const Eigen::Map<const Vector> b(x + layer.bias_offset(), layer.rows);
-    MutableMap a(activations_[l].data(), layer.rows, count);
-    if (l == 0) {
-      a.noalias() = w * input;
-    } else {
-      const ConstMap previous(activations_[l - 1].data(), layout_[l - 1].rows, count);
-      a.noalias() = w * previous;
-    }
-    a.colwise() += b;
+    double* out = activations_[l].data();
+    const double* in = l == 0 ? input : activations_[l - 1].data();
+    const Eigen::Index in_stride = l == 0 ? n : block_size_;
+    k.dense(x + layer.offset, 1, layer.rows, x + layer.bias_offset(), layer.rows, layer.fan_in,
+            in, in_stride, out, block_size_, count, false);
     if (layer.shortcut_columns > 0) {
-      const ConstMap s(x + layer.shortcut_offset(), layer.rows, layer.shortcut_columns);
-      a.noalias() += s * input;
+      k.dense(x + layer.shortcut_offset(), 1, layer.rows, nullptr, layer.rows,
+              layer.shortcut_columns, input, n, out, block_size_, count, true);
     }
-    ApplyActivation(layer.activation, a.data(), a.size());
+    if (count == block_size_) {
+      ApplyActivation(layer.activation, out, count * layer.rows);
+    } else {
+      for (int j = 0; j < layer.rows; ++j) {
+        ApplyActivation(layer.activation, out + j * block_size_, count);
+      }
+    }
   }
 }
 
 double NetworkObjective::BlockError(Eigen::Index begin, Eigen::Index count) {
-  const Eigen::Index outputs = spec_.num_outputs;
-  MutableMap e(error_.data(), outputs, count);
-  e = ConstMap(activations_.back().data(), outputs, count) -
-      ConstMap(targets_.data() + begin * outputs, outputs, count);
-  return e.squaredNorm();
+  double sse = 0.0;
+  for (Eigen::Index k = 0; k < spec_.num_outputs; ++k) {
+    Eigen::Map<Vector> e(error_.col(k).data(), count);
+    e = activations_.back().col(k).head(count) - targets_t_.col(k).segment(begin, count);
+    sse += e.squaredNorm();
+  }
+  return sse;
+}
+
+void NetworkObjective::OutputDeltas(Eigen::Index count) {
+  const Activation activation = layout_.back().activation;
+  for (Eigen::Index k = 0; k < spec_.num_outputs; ++k) {
+    deltas_.back().col(k).head(count) = error_.col(k).head(count);
+    MultiplyByDerivative(activation, activations_.back().col(k).data(),
+                         deltas_.back().col(k).data(), count);
+  }
+}
+
+void NetworkObjective::PropagateDelta(const double* x, std::size_t layer_index,
+                                      Eigen::Index count) {
+  const internal::DenseKernels& k = internal::SelectedDenseKernels();
+  const LayerLayout& layer = layout_[layer_index];
+  const LayerLayout& below = layout_[layer_index - 1];
+  double* delta_below = deltas_[layer_index - 1].data();
+  // delta_below_i = sum_j W(j, i) delta_j, i.e. W^T with steps (rows, 1).
+  k.dense(x + layer.offset, layer.rows, 1, nullptr, below.rows, layer.rows,
+          deltas_[layer_index].data(), block_size_, delta_below, block_size_, count, false);
+  for (int i = 0; i < below.rows; ++i) {
+    MultiplyByDerivative(below.activation, activations_[layer_index - 1].data() + i * block_size_,
+                         delta_below + i * block_size_, count);
+  }
 }
 
 void NetworkObjective::Backward(const double* x, Eigen::Index begin, Eigen::Index count,
                                 double* gradient) {
-  const ConstMap input(inputs_.data() + begin * inputs_.rows(), inputs_.rows(), count);
+  const internal::DenseKernels& k = internal::SelectedDenseKernels();
+  const Eigen::Index n = inputs_t_.rows();
+  const double* input = inputs_t_.data() + begin;
   for (std::size_t l = layout_.size(); l-- > 0;) {
     const LayerLayout& layer = layout_[l];
-    const ConstMap delta(deltas_[l].data(), layer.rows, count);
-    MutableMap gw(gradient + layer.offset, layer.rows, layer.fan_in);
-    Eigen::Map<Vector> gb(gradient + layer.bias_offset(), layer.rows);
-    if (l == 0) {
-      gw.noalias() += delta * input.transpose();
-    } else {
-      const ConstMap previous(activations_[l - 1].data(), layout_[l - 1].rows, count);
-      gw.noalias() += delta * previous.transpose();
-    }
-    gb.noalias() += delta.rowwise().sum();
+    const double* delta = deltas_[l].data();
+    const double* previous = l == 0 ? input : activations_[l - 1].data();
+    const Eigen::Index previous_stride = l == 0 ? n : block_size_;
+    k.outer(delta, block_size_, layer.rows, previous, previous_stride, layer.fan_in, count,
+            gradient + layer.offset, gradient + layer.bias_offset());
     if (layer.shortcut_columns > 0) {
-      MutableMap gs(gradient + layer.shortcut_offset(), layer.rows, layer.shortcut_columns);
-      gs.noalias() += delta * input.transpose();
+      k.outer(delta, block_size_, layer.rows, input, n, layer.shortcut_columns, count,
+              gradient + layer.shortcut_offset(), nullptr);
     }
-    if (l > 0) {
-      const LayerLayout& below = layout_[l - 1];
-      const ConstMap w(x + layer.offset, layer.rows, layer.fan_in);
-      MutableMap delta_below(deltas_[l - 1].data(), below.rows, count);
-      delta_below.noalias() = w.transpose() * delta;
-      MultiplyByDerivative(below.activation, activations_[l - 1].data(), delta_below.data(),
-                           delta_below.size());
-    }
+    if (l > 0) PropagateDelta(x, l, count);
   }
 }
 
@@ -151,7 +221,6 @@ bool NetworkObjective::Evaluate(const Eigen::Ref<const Vector>& x, double* cost,
                                 Vector* gradient) {
   const double* w = x.data();
   const Eigen::Index n = inputs_.cols();
-  const Eigen::Index outputs = spec_.num_outputs;
   if (gradient != nullptr) gradient_.setZero();
   double sse = 0.0;
   for (Eigen::Index begin = 0; begin < n; begin += block_size_) {
@@ -159,10 +228,7 @@ bool NetworkObjective::Evaluate(const Eigen::Ref<const Vector>& x, double* cost,
     Forward(w, begin, count);
     sse += BlockError(begin, count);
     if (gradient != nullptr) {
-      MutableMap delta(deltas_.back().data(), outputs, count);
-      delta = MutableMap(error_.data(), outputs, count);
-      MultiplyByDerivative(layout_.back().activation, activations_.back().data(), delta.data(),
-                           delta.size());
+      OutputDeltas(count);
       Backward(w, begin, count, gradient_.data());
     }
   }
@@ -192,20 +258,16 @@ bool NetworkObjective::EvaluateSample(const Eigen::Ref<const Vector>& x, Eigen::
                      " is outside [0, " + std::to_string(inputs_.cols()) + ")");
   }
   const double* w = x.data();
-  const Eigen::Index outputs = spec_.num_outputs;
   Forward(w, sample, 1);
   const double se = BlockError(sample, 1);
-  const double m = static_cast<double>(outputs);
+  const double m = static_cast<double>(spec_.num_outputs);
   const double p = static_cast<double>(num_parameters_);
   const double r = regularization_;
   const double msw = r > 0.0 ? x.squaredNorm() / p : 0.0;
   *cost = (1.0 - r) * se / m + r * msw;
   if (gradient != nullptr) {
     gradient_.setZero();
-    MutableMap delta(deltas_.back().data(), outputs, 1);
-    delta = MutableMap(error_.data(), outputs, 1);
-    MultiplyByDerivative(layout_.back().activation, activations_.back().data(), delta.data(),
-                         outputs);
+    OutputDeltas(1);
     Backward(w, sample, 1, gradient_.data());
     if (gradient->size() != num_parameters_) gradient->resize(num_parameters_);
     if (r > 0.0) {
@@ -225,54 +287,57 @@ bool NetworkObjective::EvaluateNormalEquations(const Eigen::Ref<const Vector>& x
   const Eigen::Index n = inputs_.cols();
   const Eigen::Index outputs = spec_.num_outputs;
   const Eigen::Index np = num_parameters_;
+  const Eigen::Index nt = inputs_t_.rows();
   if (jt_r->size() != np) jt_r->resize(np);
   if (jt_j->rows() != np || jt_j->cols() != np) jt_j->resize(np, np);
   jt_r->setZero();
   jt_j->setZero();
   double sse = 0.0;
+  using Column = Eigen::Map<const Eigen::ArrayXd>;
   for (Eigen::Index begin = 0; begin < n; begin += jacobian_block_size_) {
     const Eigen::Index count = std::min(jacobian_block_size_, n - begin);
-    const Eigen::Index columns = outputs * count;
+    const Eigen::Index rows = outputs * count;
     Forward(w, begin, count);
     sse += BlockError(begin, count);
-    const ConstMap input(inputs_.data() + begin * inputs_.rows(), inputs_.rows(), count);
-    // One back-propagation per output k gives the Jacobian rows d y_k(s) / d w of all samples
-    // s of the block; they are stored transposed, as columns k * count + s of jacobian_t_.
+    const double* input = inputs_t_.data() + begin;
+    // One back-propagation per output k gives the Jacobian rows d y_k(s) / d w for all samples s
+    // of the block, stored as rows k * count + s of jacobian_.
     for (Eigen::Index k = 0; k < outputs; ++k) {
-      MutableMap seed(deltas_.back().data(), outputs, count);
-      seed.setZero();
-      seed.row(k).setOnes();
-      MultiplyByDerivative(layout_.back().activation, activations_.back().data(), seed.data(),
-                           seed.size());
-      for (std::size_t l = layout_.size(); l-- > 0;) {
-        const LayerLayout& layer = layout_[l];
-        const ConstMap delta(deltas_[l].data(), layer.rows, count);
-        const double* previous_data = l == 0 ? input.data() : activations_[l - 1].data();
-        const ConstMap previous(previous_data, layer.fan_in, count);
-        for (int j = 0; j < layer.fan_in; ++j) {
-          jacobian_t_.block(layer.offset + Eigen::Index{j} * layer.rows, k * count, layer.rows,
-                            count) = delta.array().rowwise() * previous.row(j).array();
-        }
-        jacobian_t_.block(layer.bias_offset(), k * count, layer.rows, count) = delta;
-        for (int j = 0; j < layer.shortcut_columns; ++j) {
-          jacobian_t_.block(layer.shortcut_offset() + Eigen::Index{j} * layer.rows, k * count,
-                            layer.rows, count) = delta.array().rowwise() * input.row(j).array();
-        }
-        if (l > 0) {
-          const LayerLayout& below = layout_[l - 1];
-          const ConstMap wl(w + layer.offset, layer.rows, layer.fan_in);
-          MutableMap delta_below(deltas_[l - 1].data(), below.rows, count);
-          delta_below.noalias() = wl.transpose() * delta;
-          MultiplyByDerivative(below.activation, activations_[l - 1].data(), delta_below.data(),
-                               delta_below.size());
+      for (Eigen::Index o = 0; o < outputs; ++o) {
+        if (o == k) {
+          deltas_.back().col(o).head(count).setOnes();
+          MultiplyByDerivative(layout_.back().activation, activations_.back().col(o).data(),
+                               deltas_.back().col(o).data(), count);
+        } else {
+          deltas_.back().col(o).head(count).setZero();
         }
       }
-      flat_error_.segment(k * count, count) =
-          ConstMap(error_.data(), outputs, count).row(k).transpose();
+      for (std::size_t l = layout_.size(); l-- > 0;) {
+        const LayerLayout& layer = layout_[l];
+        const double* previous = l == 0 ? input : activations_[l - 1].data();
+        const Eigen::Index previous_stride = l == 0 ? nt : block_size_;
+        for (int j = 0; j < layer.rows; ++j) {
+          const Column delta(deltas_[l].data() + j * block_size_, count);
+          for (int i = 0; i < layer.fan_in; ++i) {
+            jacobian_.col(layer.offset + j + Eigen::Index{i} * layer.rows)
+                .segment(k * count, count)
+                .array() = delta * Column(previous + i * previous_stride, count);
+          }
+          jacobian_.col(layer.bias_offset() + j).segment(k * count, count).array() = delta;
+          for (int i = 0; i < layer.shortcut_columns; ++i) {
+            jacobian_.col(layer.shortcut_offset() + j + Eigen::Index{i} * layer.rows)
+                .segment(k * count, count)
+                .array() = delta * Column(input + i * nt, count);
+          }
+        }
+        if (l > 0) PropagateDelta(w, l, count);
+      }
+      flat_error_.segment(k * count, count) = error_.col(k).head(count);
     }
-    const ConstMap jt(jacobian_t_.data(), np, columns);
-    jt_r->noalias() += jt * flat_error_.head(columns);
-    jt_j->selfadjointView<Eigen::Lower>().rankUpdate(jt);
+    const Eigen::Map<const Matrix, 0, Eigen::OuterStride<>> jacobian(
+        jacobian_.data(), rows, np, Eigen::OuterStride<>(jacobian_.rows()));
+    jt_r->noalias() += jacobian.transpose() * flat_error_.head(rows);
+    jt_j->selfadjointView<Eigen::Lower>().rankUpdate(jacobian.transpose());
   }
   // Mirror the lower triangle into the upper one.
   for (Eigen::Index j = 1; j < np; ++j) {

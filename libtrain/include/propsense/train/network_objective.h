@@ -20,7 +20,7 @@ namespace propsense::train {
 //   jt_r = (1 - r) J_e^T e + (r m / P) w,   jt_j = (1 - r) J_e^T J_e + (r m / P) I,
 // and always cost == sum_squared_residuals / m and gradient == (2 / m) jt_r. With r = 0 these are
 // the plain unscaled sums of objective.h. J^T J is accumulated block by block of samples
-// (a P x (outputs * block) Jacobian slice at a time), never the full m x P Jacobian.
+// (an (outputs * block) x P Jacobian slice at a time), never the full m x P Jacobian.
 //
 // The workspace is sized once at construction; Evaluate, EvaluateNormalEquations and
 // EvaluateSample allocate nothing (tests/train_nomalloc proves it) provided the output vectors and
@@ -63,28 +63,35 @@ class NetworkObjective final : public LeastSquaresFunction {
 
  private:
   void AllocateWorkspace(Eigen::Index block_size);
-  // Forward pass of columns [begin, begin + count) into activations_; returns nothing.
+  // Forward pass of samples [begin, begin + count) into activations_.
   void Forward(const double* x, Eigen::Index begin, Eigen::Index count);
-  // Output error of the current block into error_ and the block's sum of squared errors.
+  // Output error of the current block into error_; returns the block's sum of squared errors.
   double BlockError(Eigen::Index begin, Eigen::Index count);
-  // Back-propagates deltas_.back() (already multiplied by f') and accumulates into gradient_.
+  // deltas_.back() = error_ .* f'(outputs).
+  void OutputDeltas(Eigen::Index count);
+  // deltas_[l - 1] = (W_l^T deltas_[l]) .* f'(activations_[l - 1]).
+  void PropagateDelta(const double* x, std::size_t layer, Eigen::Index count);
+  // Back-propagates deltas_.back() and accumulates the unscaled gradient into `gradient`.
   void Backward(const double* x, Eigen::Index begin, Eigen::Index count, double* gradient);
 
   NetworkSpec spec_;
   std::vector<LayerLayout> layout_;
   Matrix inputs_;
   Matrix targets_;
+  Matrix inputs_t_;   // samples x inputs (transposed copy for the SIMD kernels)
+  Matrix targets_t_;  // samples x outputs
   double regularization_ = 0.0;
   Eigen::Index num_parameters_ = 0;
   Eigen::Index block_size_ = 0;
   Eigen::Index jacobian_block_size_ = 0;
   double last_mse_ = 0.0;
   // Workspace (sized once).
-  std::vector<Matrix> activations_;  // per weight layer: rows x block_size_ (outputs of that layer)
-  std::vector<Matrix> deltas_;       // per weight layer: rows x block_size_
-  Matrix error_;                     // outputs x block_size_
+  // Block values are stored neuron by neuron: block_size_ x rows, column-major.
+  std::vector<Matrix> activations_;  // per weight layer: outputs of that layer
+  std::vector<Matrix> deltas_;       // per weight layer: d cost / d (pre-activation), unscaled
+  Matrix error_;                     // block_size_ x outputs
   Vector gradient_;                  // P, unscaled accumulator
-  Matrix jacobian_t_;                // P x (outputs * jacobian_block_size_)
+  Matrix jacobian_;                  // (outputs * jacobian_block_size_) x P slice of J
   Vector flat_error_;                // outputs * jacobian_block_size_
 };
 

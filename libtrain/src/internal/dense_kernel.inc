@@ -1,0 +1,186 @@
+// Dense-layer kernels on blocks of samples, included by network_kernels.h once per instruction
+// set with PROPSENSE_KERNEL_SUFFIX, PROPSENSE_KERNEL_TARGET and PROPSENSE_KERNEL_WIDTH (doubles
+// per vector). Activations are stored neuron by neuron: neuron j's values for the `count`
+// samples of a block are contiguous at base + j * stride, so SIMD lanes run over samples.
+
+#define PROPSENSE_CAT2(a, b) a##b
+#define PROPSENSE_CAT(a, b) PROPSENSE_CAT2(a, b)
+
+// out_j(s) = [accumulate ? out_j(s) : bias_j (0 if bias is null)] + sum_i W(j, i) in_i(s)
+// for j < rows, i < cols, s < count, where W(j, i) = w[j * w_row_step + i * w_col_step].
+__attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Dense, PROPSENSE_KERNEL_SUFFIX)(
+    const double* w, Eigen::Index w_row_step, Eigen::Index w_col_step, const double* bias,
+    int rows, int cols, const double* in, Eigen::Index in_stride, double* out,
+    Eigen::Index out_stride, Eigen::Index count, bool accumulate) {
+  typedef double V __attribute__((vector_size(PROPSENSE_KERNEL_WIDTH * 8)));
+  constexpr Eigen::Index kW = PROPSENSE_KERNEL_WIDTH;
+  const Eigen::Index vector_end = count - count % kW;
+  int j = 0;
+  for (; j + 4 <= rows; j += 4) {
+    double* o0 = out + (j + 0) * out_stride;
+    double* o1 = out + (j + 1) * out_stride;
+    double* o2 = out + (j + 2) * out_stride;
+    double* o3 = out + (j + 3) * out_stride;
+    const double b0 = bias != nullptr ? bias[j + 0] : 0.0;
+    const double b1 = bias != nullptr ? bias[j + 1] : 0.0;
+    const double b2 = bias != nullptr ? bias[j + 2] : 0.0;
+    const double b3 = bias != nullptr ? bias[j + 3] : 0.0;
+    for (Eigen::Index s = 0; s < vector_end; s += kW) {
+      V a0, a1, a2, a3;
+      if (accumulate) {
+        __builtin_memcpy(&a0, o0 + s, sizeof(V));
+        __builtin_memcpy(&a1, o1 + s, sizeof(V));
+        __builtin_memcpy(&a2, o2 + s, sizeof(V));
+        __builtin_memcpy(&a3, o3 + s, sizeof(V));
+      } else {
+        a0 = V{} + b0;
+        a1 = V{} + b1;
+        a2 = V{} + b2;
+        a3 = V{} + b3;
+      }
+      for (int i = 0; i < cols; ++i) {
+        V x;
+        __builtin_memcpy(&x, in + i * in_stride + s, sizeof(V));
+        const double* wi = w + i * w_col_step + j * w_row_step;
+        a0 += wi[0] * x;
+        a1 += wi[w_row_step] * x;
+        a2 += wi[2 * w_row_step] * x;
+        a3 += wi[3 * w_row_step] * x;
+      }
+      __builtin_memcpy(o0 + s, &a0, sizeof(V));
+      __builtin_memcpy(o1 + s, &a1, sizeof(V));
+      __builtin_memcpy(o2 + s, &a2, sizeof(V));
+      __builtin_memcpy(o3 + s, &a3, sizeof(V));
+    }
+  }
+  for (; j < rows; ++j) {
+    double* o = out + j * out_stride;
+    const double b = bias != nullptr ? bias[j] : 0.0;
+    for (Eigen::Index s = 0; s < vector_end; s += kW) {
+      V a;
+      if (accumulate) {
+        __builtin_memcpy(&a, o + s, sizeof(V));
+      } else {
+        a = V{} + b;
+      }
+      for (int i = 0; i < cols; ++i) {
+        V x;
+        __builtin_memcpy(&x, in + i * in_stride + s, sizeof(V));
+        a += w[i * w_col_step + j * w_row_step] * x;
+      }
+      __builtin_memcpy(o + s, &a, sizeof(V));
+    }
+  }
+  // Ragged tail of the block, scalar.
+  for (Eigen::Index s = vector_end; s < count; ++s) {
+    for (int jj = 0; jj < rows; ++jj) {
+      double a = accumulate ? out[jj * out_stride + s] : (bias != nullptr ? bias[jj] : 0.0);
+      for (int i = 0; i < cols; ++i) a += w[i * w_col_step + jj * w_row_step] * in[i * in_stride + s];
+      out[jj * out_stride + s] = a;
+    }
+  }
+}
+
+// g[j + i * rows] += sum_s d_j(s) a_i(s) for j < rows, i < cols, and, when g_bias is not null,
+// g_bias[j] += sum_s d_j(s): the weight and bias gradients of one layer over a block.
+__attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Outer, PROPSENSE_KERNEL_SUFFIX)(
+    const double* d, Eigen::Index d_stride, int rows, const double* a, Eigen::Index a_stride,
+    int cols, Eigen::Index count, double* g, double* g_bias) {
+  typedef double V __attribute__((vector_size(PROPSENSE_KERNEL_WIDTH * 8)));
+  constexpr Eigen::Index kW = PROPSENSE_KERNEL_WIDTH;
+  const Eigen::Index vector_end = count - count % kW;
+  for (int j = 0; j < rows; ++j) {
+    const double* dj = d + j * d_stride;
+    int i = 0;
+    for (; i + 4 <= cols; i += 4) {
+      const double* x0 = a + (i + 0) * a_stride;
+      const double* x1 = a + (i + 1) * a_stride;
+      const double* x2 = a + (i + 2) * a_stride;
+      const double* x3 = a + (i + 3) * a_stride;
+      V s0 = V{}, s1 = V{}, s2 = V{}, s3 = V{};
+      for (Eigen::Index s = 0; s < vector_end; s += kW) {
+        V dv, v0, v1, v2, v3;
+        __builtin_memcpy(&dv, dj + s, sizeof(V));
+        __builtin_memcpy(&v0, x0 + s, sizeof(V));
+        __builtin_memcpy(&v1, x1 + s, sizeof(V));
+        __builtin_memcpy(&v2, x2 + s, sizeof(V));
+        __builtin_memcpy(&v3, x3 + s, sizeof(V));
+        s0 += dv * v0;
+        s1 += dv * v1;
+        s2 += dv * v2;
+        s3 += dv * v3;
+      }
+      double t0 = 0.0, t1 = 0.0, t2 = 0.0, t3 = 0.0;
+      for (Eigen::Index k = 0; k < kW; ++k) {
+        t0 += s0[k];
+        t1 += s1[k];
+        t2 += s2[k];
+        t3 += s3[k];
+      }
+      for (Eigen::Index s = vector_end; s < count; ++s) {
+        t0 += dj[s] * x0[s];
+        t1 += dj[s] * x1[s];
+        t2 += dj[s] * x2[s];
+        t3 += dj[s] * x3[s];
+      }
+      g[j + (i + 0) * rows] += t0;
+      g[j + (i + 1) * rows] += t1;
+      g[j + (i + 2) * rows] += t2;
+      g[j + (i + 3) * rows] += t3;
+    }
+    // Remaining columns two at a time, then one, then the bias (a column of ones).
+    for (; i + 2 <= cols; i += 2) {
+      const double* x0 = a + (i + 0) * a_stride;
+      const double* x1 = a + (i + 1) * a_stride;
+      V s0 = V{}, s1 = V{};
+      for (Eigen::Index s = 0; s < vector_end; s += kW) {
+        V dv, v0, v1;
+        __builtin_memcpy(&dv, dj + s, sizeof(V));
+        __builtin_memcpy(&v0, x0 + s, sizeof(V));
+        __builtin_memcpy(&v1, x1 + s, sizeof(V));
+        s0 += dv * v0;
+        s1 += dv * v1;
+      }
+      double t0 = 0.0, t1 = 0.0;
+      for (Eigen::Index k = 0; k < kW; ++k) {
+        t0 += s0[k];
+        t1 += s1[k];
+      }
+      for (Eigen::Index s = vector_end; s < count; ++s) {
+        t0 += dj[s] * x0[s];
+        t1 += dj[s] * x1[s];
+      }
+      g[j + (i + 0) * rows] += t0;
+      g[j + (i + 1) * rows] += t1;
+    }
+    for (; i < cols; ++i) {
+      const double* x0 = a + i * a_stride;
+      V s0 = V{};
+      for (Eigen::Index s = 0; s < vector_end; s += kW) {
+        V dv, v0;
+        __builtin_memcpy(&dv, dj + s, sizeof(V));
+        __builtin_memcpy(&v0, x0 + s, sizeof(V));
+        s0 += dv * v0;
+      }
+      double t0 = 0.0;
+      for (Eigen::Index k = 0; k < kW; ++k) t0 += s0[k];
+      for (Eigen::Index s = vector_end; s < count; ++s) t0 += dj[s] * x0[s];
+      g[j + i * rows] += t0;
+    }
+    if (g_bias != nullptr) {
+      V s0 = V{};
+      for (Eigen::Index s = 0; s < vector_end; s += kW) {
+        V dv;
+        __builtin_memcpy(&dv, dj + s, sizeof(V));
+        s0 += dv;
+      }
+      double t0 = 0.0;
+      for (Eigen::Index k = 0; k < kW; ++k) t0 += s0[k];
+      for (Eigen::Index s = vector_end; s < count; ++s) t0 += dj[s];
+      g_bias[j] += t0;
+    }
+  }
+}
+
+#undef PROPSENSE_CAT
+#undef PROPSENSE_CAT2
