@@ -47,12 +47,33 @@ DenseKernels Select() {
 
 }  // namespace
 
-const DenseKernels& SelectedDenseKernels() {
-  static const DenseKernels kernels = Select();
+DenseKernels& MutableKernels() {
+  static DenseKernels kernels = Select();
   return kernels;
 }
 
+const DenseKernels& SelectedDenseKernels() { return MutableKernels(); }
+
 }  // namespace internal
+
+std::string_view NetworkKernelName() { return internal::SelectedDenseKernels().name; }
+
+bool SetNetworkKernelForTesting(int kernel) {
+  __builtin_cpu_init();
+  internal::DenseKernels& k = internal::MutableKernels();
+  if (kernel == 0) {
+    k = {internal::DenseSse2, internal::OuterSse2, "sse2"};
+  } else if (kernel == 1 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    k = {internal::DenseAvx2, internal::OuterAvx2, "avx2+fma"};
+  } else if (kernel == 2 && __builtin_cpu_supports("avx512f")) {
+    k = {internal::DenseAvx512, internal::OuterAvx512, "avx512f"};
+  } else if (kernel < 0) {
+    k = internal::Select();
+  } else {
+    return false;
+  }
+  return true;
+}
 
 namespace {
 

@@ -74,8 +74,10 @@ NetworkObjective MakeObjective(const Case& c, Eigen::Index samples, std::uint64_
 TEST(NetworkObjective, GradientMatchesCentralDifferencesForEveryConfiguration) {
   std::uint64_t seed = 100;
   for (const Case& c : AllCases()) {
-    NetworkObjective objective = MakeObjective(c, 11, seed);
-    objective.set_block_size(4);  // several blocks and a ragged last one
+    // Blocks of 16 and a last one of 13: full SIMD vectors plus scalar tails for every
+    // instruction set (2, 4 or 8 doubles per vector).
+    NetworkObjective objective = MakeObjective(c, 29, seed);
+    objective.set_block_size(16);
     const Vector x = InitialParameters(c.spec, seed++);
     const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
     EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
@@ -85,7 +87,7 @@ TEST(NetworkObjective, GradientMatchesCentralDifferencesForEveryConfiguration) {
 TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConfiguration) {
   std::uint64_t seed = 500;
   for (const Case& c : AllCases()) {
-    NetworkObjective objective = MakeObjective(c, 9, seed);
+    NetworkObjective objective = MakeObjective(c, 21, seed);
     const Vector x = InitialParameters(c.spec, seed++);
     const ResidualFunction residuals = [&objective](const Eigen::Ref<const Vector>& p, Vector* r) {
       objective.Residuals(p, r);
@@ -94,6 +96,50 @@ TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConf
         CheckNormalEquations(objective, residuals, x, {1e-6, 1e-7});
     EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
   }
+}
+
+TEST(NetworkObjective, EverySimdKernelSetGivesTheSameCheckedGradient) {
+  NetworkSpec spec;
+  spec.num_inputs = 3;
+  spec.hidden_sizes = {6, 5};
+  spec.num_outputs = 2;
+  spec.shortcut = true;
+  NetworkObjective objective(spec, RandomMatrix(3, 61, 31), RandomMatrix(2, 61, 32));
+  objective.set_block_size(24);
+  const Vector x = InitialParameters(spec, 33);
+  double reference_cost = 0.0;
+  Vector reference;
+  ASSERT_TRUE(SetNetworkKernelForTesting(0));
+  objective.Evaluate(x, &reference_cost, &reference);
+  EXPECT_TRUE(CheckGradient(objective, x, {1e-6, 1e-7}).passed) << NetworkKernelName();
+  for (int kernel : {1, 2}) {
+    if (!SetNetworkKernelForTesting(kernel)) continue;
+    double cost = 0.0;
+    Vector gradient;
+    objective.Evaluate(x, &cost, &gradient);
+    EXPECT_NEAR(cost, reference_cost, 1e-14) << NetworkKernelName();
+    EXPECT_LT((gradient - reference).cwiseAbs().maxCoeff(), 1e-13) << NetworkKernelName();
+    const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
+    EXPECT_TRUE(check.passed) << NetworkKernelName() << ": " << check.ToString();
+  }
+  ASSERT_TRUE(SetNetworkKernelForTesting(-1));
+}
+
+TEST(NetworkObjective, WideLayersWithRaggedNeuronBlocksHaveCorrectGradients) {
+  NetworkSpec spec;
+  spec.num_inputs = 7;
+  spec.hidden_sizes = {13, 9};
+  spec.num_outputs = 3;
+  spec.shortcut = true;
+  NetworkObjective objective(spec, RandomMatrix(7, 53, 77), RandomMatrix(3, 53, 78), 0.05);
+  const Vector x = InitialParameters(spec, 79);
+  const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
+  EXPECT_TRUE(check.passed) << check.ToString();
+  const ResidualFunction residuals = [&objective](const Eigen::Ref<const Vector>& p, Vector* r) {
+    objective.Residuals(p, r);
+  };
+  const NormalEquationsCheckResult normal = CheckNormalEquations(objective, residuals, x, {1e-6, 1e-7});
+  EXPECT_TRUE(normal.passed) << normal.ToString();
 }
 
 TEST(NetworkObjective, CostIsTheRegularisedMeanSquaredErrorOfThePredictions) {

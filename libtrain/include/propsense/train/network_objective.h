@@ -1,5 +1,6 @@
 #pragma once
 // The mean-squared-error objective of a feed-forward network on a fixed data set.
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -94,5 +95,12 @@ class NetworkObjective final : public LeastSquaresFunction {
   Matrix jacobian_;                  // (outputs * jacobian_block_size_) x P slice of J
   Vector flat_error_;                // outputs * jacobian_block_size_
 };
+
+// The SIMD kernel set the objective uses on this CPU ("sse2", "avx2+fma" or "avx512f"; chosen at
+// start-up, the library itself being built for the baseline instruction set).
+std::string_view NetworkKernelName();
+// For tests: force kernel set 0 = sse2, 1 = avx2+fma, 2 = avx512f, or -1 = the automatic choice.
+// Returns false (and changes nothing) when this CPU lacks it. Not thread-safe.
+bool SetNetworkKernelForTesting(int kernel);
 
 }  // namespace propsense::train
