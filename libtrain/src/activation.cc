@@ -53,6 +53,39 @@ constexpr double kLog2e = 1.4426950408889634073599;
 #undef PROPSENSE_TANH_TARGET
 #undef PROPSENSE_TANH_WIDTH
 
+#define PROPSENSE_DERIVATIVE_NAME DerivativeSse2
+#define PROPSENSE_DERIVATIVE_TARGET "sse2"
+#define PROPSENSE_DERIVATIVE_WIDTH 2
+#include "internal/derivative_kernel.inc"
+#undef PROPSENSE_DERIVATIVE_NAME
+#undef PROPSENSE_DERIVATIVE_TARGET
+#undef PROPSENSE_DERIVATIVE_WIDTH
+
+#define PROPSENSE_DERIVATIVE_NAME DerivativeAvx2
+#define PROPSENSE_DERIVATIVE_TARGET "avx2"
+#define PROPSENSE_DERIVATIVE_WIDTH 4
+#include "internal/derivative_kernel.inc"
+#undef PROPSENSE_DERIVATIVE_NAME
+#undef PROPSENSE_DERIVATIVE_TARGET
+#undef PROPSENSE_DERIVATIVE_WIDTH
+
+#define PROPSENSE_DERIVATIVE_NAME DerivativeAvx512
+#define PROPSENSE_DERIVATIVE_TARGET "avx512f"
+#define PROPSENSE_DERIVATIVE_WIDTH 8
+#include "internal/derivative_kernel.inc"
+#undef PROPSENSE_DERIVATIVE_NAME
+#undef PROPSENSE_DERIVATIVE_TARGET
+#undef PROPSENSE_DERIVATIVE_WIDTH
+
+using DerivativeKernel = void (*)(Activation, const double*, double*, Eigen::Index);
+DerivativeKernel SelectDerivativeKernel() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return DerivativeAvx512;
+  if (__builtin_cpu_supports("avx2")) return DerivativeAvx2;
+  return DerivativeSse2;
+}
+const DerivativeKernel kDerivativeKernel = SelectDerivativeKernel();
+
 using TanhKernel = void (*)(double*, Eigen::Index);
 
 // The widest kernel this CPU runs (results are bit-identical across kernels).
@@ -165,14 +198,14 @@ void ApplyActivation(Activation activation, double* values, Eigen::Index count) 
 
 void MultiplyByDerivative(Activation activation, const double* outputs, double* deltas,
                           Eigen::Index count) {
-  const Eigen::Map<const Eigen::ArrayXd> a(outputs, count);
-  Eigen::Map<Eigen::ArrayXd> d(deltas, count);
   switch (activation) {
-    case Activation::kTanh: d *= 1.0 - a.square(); return;
-    case Activation::kLogistic: d *= a * (1.0 - a); return;
+    case Activation::kTanh:
+    case Activation::kLogistic:
+    case Activation::kElliott: kDerivativeKernel(activation, outputs, deltas, count); return;
     case Activation::kLinear: return;
-    case Activation::kRelu: d = (a > 0.0).select(d, 0.0); return;
-    case Activation::kElliott: d *= (1.0 - a.abs()).square(); return;
+    case Activation::kRelu:
+      for (Eigen::Index i = 0; i < count; ++i) deltas[i] = outputs[i] > 0.0 ? deltas[i] : 0.0;
+      return;
   }
 }
 
