@@ -1,10 +1,12 @@
 // Full-batch gradient throughput of the network objective (the trainers' hot path), one thread.
 //
-//   bench_gradient [--rows 1000,10000,100000] [--hidden 10,30] [--seconds 1.0] [--linear-growth]
+//   bench_gradient [--rows 1000,10000,100000] [--hidden 10,30] [--seconds 1.0] [--block N]
+//                  [--linear-growth]
 //
 // For each 2-H-1 tansig/purelin net and row count it prints samples x epochs per second of
 // NetworkObjective::Evaluate(x, &cost, &gradient), the useful GEMM flop rate and its fraction of
-// the attainable rate measured by a GEMM probe (Eigen 384^3 dgemm) in the same run. Lines starting
+// the attainable rate measured in the same run by a GEMM probe (Eigen 384^3 dgemm, as this
+// library is built) and by an FMA-throughput probe (the core's peak). Lines starting
 // with "RESULT" are parsed by scripts/bench_peers.py. --linear-growth adds the cost per epoch
 // and row for 1k..1M rows of the 2-10-1 net (should stay within 20 %).
 #include <algorithm>
@@ -19,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "propsense/train/activation.h"
 #include "propsense/train/network.h"
 #include "propsense/train/network_objective.h"
 
@@ -60,6 +63,53 @@ double GemmProbeFlops(double seconds) {
   return best;
 }
 
+// Peak FMA rate of one core: 12 independent vector FMA chains (enough to cover FMA latency).
+#define PROPSENSE_FMA_CHAINS(NAME, TARGET, WIDTH)                           \
+  __attribute__((target(TARGET))) double NAME(long iterations) {             \
+    typedef double V __attribute__((vector_size(WIDTH * 8)));                \
+    V acc[12];                                                               \
+    for (int i = 0; i < 12; ++i) acc[i] = V{} + (1.0 + 1e-3 * i);            \
+    const V a = V{} + 0.999999;                                              \
+    const V b = V{} + 1e-7;                                                  \
+    for (long it = 0; it < iterations; ++it) {                               \
+      for (int i = 0; i < 12; ++i) acc[i] = acc[i] * a + b;                  \
+    }                                                                        \
+    double sum = 0.0;                                                        \
+    for (int i = 0; i < 12; ++i) sum += acc[i][0];                           \
+    return sum;                                                              \
+  }
+PROPSENSE_FMA_CHAINS(Fma512, "avx512f", 8)
+PROPSENSE_FMA_CHAINS(Fma256, "avx2,fma", 4)
+PROPSENSE_FMA_CHAINS(Fma128, "sse2", 2)
+#undef PROPSENSE_FMA_CHAINS
+
+double FmaPeakFlops(double seconds, const char** isa) {
+  __builtin_cpu_init();
+  double (*kernel)(long) = Fma128;
+  int width = 2;
+  *isa = "sse2 (no fma)";
+  if (__builtin_cpu_supports("avx512f")) {
+    kernel = Fma512;
+    width = 8;
+    *isa = "avx512f fma";
+  } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    kernel = Fma256;
+    width = 4;
+    *isa = "avx2 fma";
+  }
+  double best = 0.0;
+  double sink = 0.0;
+  const long iterations = 2000000;
+  const Clock::time_point start = Clock::now();
+  while (Seconds(start) < seconds) {
+    const Clock::time_point t = Clock::now();
+    sink += kernel(iterations);
+    best = std::max(best, 2.0 * 12 * width * iterations / Seconds(t));
+  }
+  if (sink == 0.123) std::printf("#");
+  return best;
+}
+
 // Synthetic smooth regression data: y = sin(2 x1) cos(x2), inputs uniform in [-1, 1].
 void MakeData(Eigen::Index rows, Matrix* inputs, Matrix* targets) {
   std::mt19937_64 rng(2024);
@@ -80,7 +130,7 @@ struct Measurement {
   double flops_per_sample = 0.0;
 };
 
-Measurement Measure(int hidden, Eigen::Index rows, double seconds) {
+Measurement Measure(int hidden, Eigen::Index rows, double seconds, long block) {
   NetworkSpec spec;
   spec.num_inputs = 2;
   spec.hidden_sizes = {hidden};
@@ -89,6 +139,7 @@ Measurement Measure(int hidden, Eigen::Index rows, double seconds) {
   Matrix targets;
   MakeData(rows, &inputs, &targets);
   NetworkObjective objective(spec, inputs, targets);
+  if (block > 0) objective.set_block_size(block);
   Vector x;
   propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
   Vector gradient(x.size());
@@ -123,6 +174,7 @@ int main(int argc, char** argv) {
   std::vector<long> hidden = {10, 30};
   double seconds = 1.0;
   bool linear_growth = false;
+  long block = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto next = [&]() -> std::string {
@@ -138,6 +190,8 @@ int main(int argc, char** argv) {
       hidden = ParseList(next());
     } else if (arg == "--seconds") {
       seconds = std::stod(next());
+    } else if (arg == "--block") {
+      block = std::stol(next());
     } else if (arg == "--linear-growth") {
       linear_growth = true;
     } else {
@@ -146,18 +200,27 @@ int main(int argc, char** argv) {
     }
   }
   Eigen::setNbThreads(1);
-  const double peak = GemmProbeFlops(std::max(0.3, seconds / 2));
-  std::printf("# Eigen SIMD: %s; GEMM probe (384^3 dgemm, 1 thread): %.2f GFLOP/s\n",
-              Eigen::SimdInstructionSetsInUse(), peak * 1e-9);
+  const double probe_seconds = std::max(0.3, seconds / 2);
+  const double peak = GemmProbeFlops(probe_seconds);
+  const char* fma_isa = "";
+  const double fma_peak = FmaPeakFlops(probe_seconds, &fma_isa);
+  std::printf("# network kernels: %s (tanh: %s); Eigen SIMD in this build: %s\n",
+              std::string(propsense::train::NetworkKernelName()).c_str(),
+              std::string(propsense::train::FastTanhKernelName()).c_str(),
+              Eigen::SimdInstructionSetsInUse());
+  std::printf("# GEMM probe (Eigen 384^3 dgemm, this build, 1 thread): %.2f GFLOP/s\n", peak * 1e-9);
+  std::printf("# FMA peak probe (%s, 1 core): %.2f GFLOP/s\n", fma_isa, fma_peak * 1e-9);
   std::printf("RESULT impl=gemm_probe gflops=%.4f\n", peak * 1e-9);
-  std::printf("%-8s %9s %16s %12s %10s %9s\n", "net", "rows", "samples*epoch/s", "ns/sample",
-              "GFLOP/s", "of probe");
+  std::printf("RESULT impl=fma_peak gflops=%.4f\n", fma_peak * 1e-9);
+  std::printf("%-8s %9s %16s %10s %9s %10s %9s\n", "net", "rows", "samples*epoch/s", "ns/sample",
+              "GFLOP/s", "of GEMM", "of peak");
   for (long h : hidden) {
     for (long n : rows) {
-      const Measurement m = Measure(static_cast<int>(h), n, seconds);
+      const Measurement m = Measure(static_cast<int>(h), n, seconds, block);
       const double flops = m.samples_per_second * m.flops_per_sample;
-      std::printf("2-%ld-1   %9ld %16.4g %12.2f %10.2f %8.1f%%\n", h, n, m.samples_per_second,
-                  1e9 / m.samples_per_second, flops * 1e-9, 100.0 * flops / peak);
+      std::printf("2-%ld-1   %9ld %16.4g %10.2f %9.2f %9.1f%% %8.1f%%\n", h, n,
+                  m.samples_per_second, 1e9 / m.samples_per_second, flops * 1e-9,
+                  100.0 * flops / peak, 100.0 * flops / fma_peak);
       std::printf("RESULT impl=propsense net=2-%ld-1 rows=%ld samples_per_s=%.6g\n", h, n,
                   m.samples_per_second);
     }
@@ -167,7 +230,7 @@ int main(int argc, char** argv) {
     double first = 0.0;
     double worst = 0.0;
     for (long n : {1000L, 10000L, 100000L, 1000000L}) {
-      const Measurement m = Measure(10, n, seconds);
+      const Measurement m = Measure(10, n, seconds, block);
       const double per_row = m.seconds_per_epoch / static_cast<double>(n);
       if (first == 0.0) first = per_row;
       worst = std::max(worst, std::abs(per_row / first - 1.0));

@@ -41,8 +41,18 @@ def run(hidden, rows, seconds):
     return best_epoch_seconds(epoch, seconds)
 
 
+def dgemm_probe(seconds):
+    """numpy's (OpenBLAS) 384^3 dgemm rate: the machine's attainable GEMM rate on one thread."""
+    a = np.random.default_rng(3).uniform(-1, 1, (384, 384))
+    b = np.random.default_rng(4).uniform(-1, 1, (384, 384))
+    c = np.empty((384, 384))
+    best = best_epoch_seconds(lambda: np.matmul(a, b, out=c), seconds)
+    return 2.0 * 384 ** 3 / best
+
+
 if __name__ == "__main__":
     rows_list, hidden_list, seconds = parse_args()
+    print(f"RESULT impl=numpy_dgemm gflops={dgemm_probe(max(0.3, seconds / 2)) * 1e-9:.4f}", flush=True)
     for h in hidden_list:
         for n in rows_list:
             report("numpy", h, n, run(h, n, seconds))

@@ -6,18 +6,21 @@ PEERS = ["fann", "pytorch", "sklearn", "numpy"]
 
 def main():
     results = {}
-    probe = None
+    probes = {}
     for line in sys.stdin:
         if not line.startswith("RESULT"):
             continue
         fields = dict(kv.split("=", 1) for kv in line.split()[1:])
-        if fields.get("impl") == "gemm_probe":
-            probe = float(fields["gflops"])
+        if "gflops" in fields:
+            probes[fields["impl"]] = float(fields["gflops"])
             continue
         key = (fields["net"], int(fields["rows"]))
         results.setdefault(key, {})[fields["impl"]] = float(fields["samples_per_s"])
-    if probe:
-        print(f"\nGEMM probe (attainable, this build): {probe:.2f} GFLOP/s")
+    names = {"gemm_probe": "Eigen dgemm (this build)", "fma_peak": "FMA peak (1 core)",
+             "numpy_dgemm": "numpy/OpenBLAS dgemm"}
+    print()
+    for impl, gflops in probes.items():
+        print(f"probe {names.get(impl, impl)}: {gflops:.2f} GFLOP/s")
     print("\nsamples x epochs per second (full-batch gradient, one thread)")
     header = f"{'net':8} {'rows':>8} {'propsense':>11} " + " ".join(f"{p:>10}" for p in PEERS)
     print(header + f" {'vs fastest peer':>16}")

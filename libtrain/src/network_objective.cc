@@ -121,7 +121,8 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
 
   Eigen::Index widest = spec_.num_inputs;
   for (const LayerLayout& layer : layout_) widest = std::max<Eigen::Index>(widest, layer.rows);
-  AllocateWorkspace(std::clamp<Eigen::Index>(kBlockDoubles / widest, 8, 1024));
+  // A multiple of 8 samples, so only the last block has a scalar tail for any vector width.
+  AllocateWorkspace(std::clamp<Eigen::Index>(kBlockDoubles / widest / 8 * 8, 8, 1024));
 }
 
 void NetworkObjective::set_block_size(Eigen::Index samples) {
