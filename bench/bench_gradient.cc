@@ -10,7 +10,7 @@
 // with "RESULT" are parsed by scripts/bench_peers.py. --linear-growth adds the cost per epoch
 // and row for 1k..1M rows of the 2-10-1 net (should stay within 20 %).
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,11 +32,18 @@ using propsense::train::Matrix;
 using propsense::train::NetworkObjective;
 using propsense::train::NetworkSpec;
 using propsense::train::Vector;
-using Clock = std::chrono::steady_clock;
+// Timing uses the process CPU clock: the benchmark machine may be shared, and CPU time does not
+// count the time the process waits descheduled (every peer is timed the same way).
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
 
-double Seconds(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double Seconds(Clock::time_point start) { return Clock::now() - start; }
 
 std::vector<long> ParseList(const std::string& text) {
   std::vector<long> values;
@@ -145,7 +152,7 @@ Measurement Measure(int hidden, Eigen::Index rows, double seconds, long block) {
   Vector gradient(x.size());
   double cost = 0.0;
   objective.Evaluate(x, &cost, &gradient);  // warm-up
-  // Best of several timed batches (the machine is shared): each batch runs >= 0.1 s.
+  // Best of several timed batches (the machine is shared): each batch runs >= 0.02 s.
   double best_epoch = 1e300;
   const Clock::time_point start = Clock::now();
   while (Seconds(start) < seconds) {
@@ -154,7 +161,7 @@ Measurement Measure(int hidden, Eigen::Index rows, double seconds, long block) {
     do {
       objective.Evaluate(x, &cost, &gradient);
       ++epochs;
-    } while (Seconds(t) < 0.1);
+    } while (Seconds(t) < 0.02);
     best_epoch = std::min(best_epoch, Seconds(t) / static_cast<double>(epochs));
   }
   if (!std::isfinite(cost)) std::printf("# non-finite cost\n");

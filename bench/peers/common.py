@@ -13,19 +13,21 @@ def make_data(rows, seed=2024):
 
 
 def best_epoch_seconds(epoch, seconds):
-    """Best time of one call of epoch() over batches of >= 0.1 s for `seconds` in total."""
+    """Best process-CPU time of one call of epoch() over batches of >= 0.02 s, for `seconds` of
+    CPU time in total (CPU time, as the C++ benchmark: the machine may be shared)."""
+    clock = time.process_time
     epoch()  # warm-up
     best = float("inf")
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        t0 = time.perf_counter()
+    start = clock()
+    while clock() - start < seconds:
+        t0 = clock()
         count = 0
         while True:
             epoch()
             count += 1
-            if time.perf_counter() - t0 >= 0.1:
+            if clock() - t0 >= 0.02:
                 break
-        best = min(best, (time.perf_counter() - t0) / count)
+        best = min(best, (clock() - t0) / count)
     return best
 
 

@@ -13,7 +13,7 @@
 
 static double now_s(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts); /* CPU time, as the other benchmarks */
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -52,7 +52,7 @@ static double run(unsigned hidden, unsigned rows, double seconds) {
     do {
       mse = fann_train_epoch(ann, data);
       ++count;
-    } while (now_s() - t0 < 0.1);
+    } while (now_s() - t0 < 0.02);
     const double per = (now_s() - t0) / (double)count;
     if (per < best) best = per;
   }
