@@ -101,7 +101,7 @@ CommandRun SetupTrain(CLI::App& parent) {
   cmd->add_option("--output-activation", a->output_activation, "purelin|tansig|logsig|...")
       ->capture_default_str();
   cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
-                "MATLAB NNT 4 (2002) CG defaults: epochs 100, max_fail 5, min_grad 1e-6");
+                "MATLAB NNT 4 (2002) defaults: for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6");
   cmd->add_option("--out", a->out, "model file to write (JSON)")->required();
   cmd->add_option("--record", a->record, "per-epoch training record CSV to write");
   cmd->add_flag("--json", a->json, "print one JSON summary object");

@@ -66,14 +66,12 @@ MinimizerOptions TrainOptions::DefaultMinimizer() {
 }
 
 void TrainOptions::ApplyMatlabLegacy2002() {
-  minimizer.stopping.max_epochs = 100;
-  minimizer.stopping.min_gradient = 1e-6;
-  // NNT 4: stop when numFail > 5 (training-reference §2a); here: val_fail >= 6.
-  minimizer.stopping.max_fail = 6;
+  minimizer.stopping = MatlabLegacy2002Options(minimizer.algorithm).stopping;
 }
 
-TrainOptions TrainOptions::MatlabLegacy2002() {
+TrainOptions TrainOptions::MatlabLegacy2002(Algorithm algorithm) {
   TrainOptions options;
+  options.minimizer.algorithm = algorithm;
   options.ApplyMatlabLegacy2002();
   return options;
 }

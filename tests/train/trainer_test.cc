@@ -182,6 +182,11 @@ TEST(TrainOptions, DefaultsAreFitnetsAndTheLegacyPresetIsNnt4) {
   EXPECT_EQ(legacy.minimizer.stopping.max_epochs, 100);
   EXPECT_EQ(legacy.minimizer.stopping.min_gradient, 1e-6);
   EXPECT_EQ(legacy.minimizer.stopping.max_fail, 6);  // NNT 4 "numFail > 5"
+  EXPECT_EQ(legacy.minimizer.algorithm, Algorithm::kConjugateGradientFletcherReeves);
+  // Outside the CG family the 2002 preset keeps today's defaults.
+  const TrainOptions legacy_lm = TrainOptions::MatlabLegacy2002(Algorithm::kLevenbergMarquardt);
+  EXPECT_EQ(legacy_lm.minimizer.stopping.max_epochs, 1000);
+  EXPECT_FALSE(legacy_lm.minimizer.stopping.max_fail.has_value());
   EXPECT_EQ(ParseHiddenSizes("10,5"), std::vector<int>({10, 5}));
   EXPECT_TRUE(ParseHiddenSizes("0").empty());
   EXPECT_THROW(ParseHiddenSizes("10,0"), InputError);

@@ -52,10 +52,13 @@ struct TrainOptions {
   std::function<bool(int restart, const EpochRecord&)> on_epoch;
 
   static MinimizerOptions DefaultMinimizer();
-  // MATLAB 2002 (NNT 4) CG-family defaults: epochs 100, max_fail 5, min_grad 1e-6. NNT 4 stopped
-  // when numFail > max_fail, i.e. at the 6th rising validation check; propsense stops at
-  // val_fail >= max_fail, so the preset stores max_fail = 6 to stop at the same epoch.
-  static TrainOptions MatlabLegacy2002();
+  // MATLAB 2002 (NNT 4) defaults through MatlabLegacy2002Options (minimizer.h): for the CG
+  // family (traincgf/p/b) epochs 100, max_fail 5, min_grad 1e-6, with NNT 4's stop at
+  // numFail > max_fail stored as max_fail = 6 (propsense stops at val_fail >= max_fail); other
+  // algorithms keep today's defaults. Apply after choosing minimizer.algorithm; replaces
+  // minimizer.stopping.
+  static TrainOptions MatlabLegacy2002(
+      Algorithm algorithm = Algorithm::kConjugateGradientFletcherReeves);
   void ApplyMatlabLegacy2002();
   std::string AlgorithmName() const;  // "trainlm", ..., or "incremental"
   bool IsValid(std::string* error) const;
