@@ -1,4 +1,4 @@
-// Dense-layer kernels on blocks of samples, included by network_kernels.h once per instruction
+// Dense-layer kernels on blocks of samples (no argument may alias another: __restrict__), included by network_kernels.h once per instruction
 // set with PROPSENSE_KERNEL_SUFFIX, PROPSENSE_KERNEL_TARGET and PROPSENSE_KERNEL_WIDTH (doubles
 // per vector). Activations are stored neuron by neuron: neuron j's values for the `count`
 // samples of a block are contiguous at base + j * stride, so SIMD lanes run over samples.
@@ -9,9 +9,10 @@
 // out_j(s) = [accumulate ? out_j(s) : bias_j (0 if bias is null)] + sum_i W(j, i) in_i(s)
 // for j < rows, i < cols, s < count, where W(j, i) = w[j * w_row_step + i * w_col_step].
 __attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Dense, PROPSENSE_KERNEL_SUFFIX)(
-    const double* w, Eigen::Index w_row_step, Eigen::Index w_col_step, const double* bias,
-    int rows, int cols, const double* in, Eigen::Index in_stride, double* out,
-    Eigen::Index out_stride, Eigen::Index count, bool accumulate) {
+    const double* __restrict__ w, Eigen::Index w_row_step, Eigen::Index w_col_step,
+    const double* __restrict__ bias, int rows, int cols, const double* __restrict__ in,
+    Eigen::Index in_stride, double* __restrict__ out, Eigen::Index out_stride, Eigen::Index count,
+    bool accumulate) {
   typedef double V __attribute__((vector_size(PROPSENSE_KERNEL_WIDTH * 8)));
   constexpr Eigen::Index kW = PROPSENSE_KERNEL_WIDTH;
   const Eigen::Index vector_end = count - count % kW;
@@ -84,8 +85,9 @@ __attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Dense, PROPS
 // g[j + i * rows] += sum_s d_j(s) a_i(s) for j < rows, i < cols, and, when g_bias is not null,
 // g_bias[j] += sum_s d_j(s): the weight and bias gradients of one layer over a block.
 __attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Outer, PROPSENSE_KERNEL_SUFFIX)(
-    const double* d, Eigen::Index d_stride, int rows, const double* a, Eigen::Index a_stride,
-    int cols, Eigen::Index count, double* g, double* g_bias) {
+    const double* __restrict__ d, Eigen::Index d_stride, int rows, const double* __restrict__ a,
+    Eigen::Index a_stride, int cols, Eigen::Index count, double* __restrict__ g,
+    double* __restrict__ g_bias) {
   typedef double V __attribute__((vector_size(PROPSENSE_KERNEL_WIDTH * 8)));
   constexpr Eigen::Index kW = PROPSENSE_KERNEL_WIDTH;
   const Eigen::Index vector_end = count - count % kW;
