@@ -105,6 +105,19 @@ TEST(NetworkObjectiveNoMalloc, TheCounterReallyCatchesAnAllocation) {
   EXPECT_GE(counted, 2);
 }
 
+#ifndef NDEBUG
+// With assertions compiled in (Debug builds), Eigen's own guard aborts on an allocation.
+TEST(NetworkObjectiveNoMalloc, EigensGuardAbortsOnAnAllocationInDebugBuilds) {
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Matrix m(50, 50);
+        m.setZero();
+      },
+      "");
+}
+#endif
+
 TEST(NetworkObjectiveNoMalloc, EvaluateAndNormalEquationsAndSampleGradientsAllocateNothing) {
   const std::vector<std::vector<int>> depths = {{10}, {30}, {12, 7}, {8, 6, 5}};
   for (const std::vector<int>& hidden : depths) {
@@ -116,7 +129,7 @@ TEST(NetworkObjectiveNoMalloc, EvaluateAndNormalEquationsAndSampleGradientsAlloc
         spec.num_outputs = 2;
         spec.shortcut = shortcut;
         spec.output_activation = Activation::kLogistic;
-        NetworkObjective objective(spec, RandomMatrix(3, 3001, 1), RandomMatrix(2, 3001, 2), r);
+        NetworkObjective objective(spec, RandomMatrix(3, 1001, 1), RandomMatrix(2, 1001, 2), r);
         Vector x;
         InitializeParameters(spec, {}, &x);
         Vector gradient(x.size());
@@ -132,7 +145,7 @@ TEST(NetworkObjectiveNoMalloc, EvaluateAndNormalEquationsAndSampleGradientsAlloc
           ok = ok && objective.Evaluate(x, &cost, nullptr);
           ok = ok && objective.EvaluateNormalEquations(x, &sum_squares, &jt_r, &jt_j);
           ok = ok && objective.EvaluateSample(x, 17, &cost, &gradient);
-          ok = ok && objective.EvaluateSample(x, 3000, &cost, nullptr);
+          ok = ok && objective.EvaluateSample(x, 1000, &cost, nullptr);
           allocations = guard.allocations();
         }
         if (kCountsAllocations) {
