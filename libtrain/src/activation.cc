@@ -7,16 +7,6 @@ namespace propsense::train {
 namespace {
 
 
-// Cephes tanh.c (S. L. Moshier) rational approximation for |x| < 0.625:
-//   tanh x = x + x^3 P(x^2) / Q(x^2).
-constexpr double kTanhP0 = -9.64399179425052238628e-1;
-constexpr double kTanhP1 = -9.92877231001918586564e1;
-constexpr double kTanhP2 = -1.61468768441708447952e3;
-constexpr double kTanhQ0 = 1.12811678491632931402e2;
-constexpr double kTanhQ1 = 2.23548839060100448583e3;
-constexpr double kTanhQ2 = 4.84406305325125486048e3;
-constexpr double kTanhSmall = 0.625;
-
 // Cephes exp.c (S. L. Moshier) Pade coefficients and the split ln 2 = C1 + C2.
 constexpr double kExpP0 = 1.26177193074810590878e-4;
 constexpr double kExpP1 = 3.02994407707441961300e-2;
@@ -84,7 +74,12 @@ DerivativeKernel SelectDerivativeKernel() {
   if (__builtin_cpu_supports("avx2")) return DerivativeAvx2;
   return DerivativeSse2;
 }
-const DerivativeKernel kDerivativeKernel = SelectDerivativeKernel();
+// Function-local statics: safe even when called from another translation unit's static
+// initialisers.
+DerivativeKernel DerivativeKernelForCpu() {
+  static const DerivativeKernel kernel = SelectDerivativeKernel();
+  return kernel;
+}
 
 using TanhKernel = void (*)(double*, Eigen::Index);
 
@@ -95,7 +90,10 @@ TanhKernel SelectTanhKernel() {
   if (__builtin_cpu_supports("avx2")) return TanhAvx2;
   return TanhSse2;
 }
-const TanhKernel kTanhKernel = SelectTanhKernel();
+TanhKernel TanhKernelForCpu() {
+  static const TanhKernel kernel = SelectTanhKernel();
+  return kernel;
+}
 
 bool IsContiguous(const Eigen::Ref<const Matrix>& m) {
   return m.cols() <= 1 || m.outerStride() == m.rows();
@@ -154,7 +152,7 @@ double ActivationDerivative(Activation activation, double z) {
   return 1.0;
 }
 
-void FastTanh(double* values, Eigen::Index count) { kTanhKernel(values, count); }
+void FastTanh(double* values, Eigen::Index count) { TanhKernelForCpu()(values, count); }
 
 bool FastTanhKernelSupported(int kernel) {
   __builtin_cpu_init();
@@ -165,8 +163,8 @@ bool FastTanhKernelSupported(int kernel) {
 }
 
 std::string_view FastTanhKernelName() {
-  if (kTanhKernel == TanhAvx512) return "avx512f";
-  if (kTanhKernel == TanhAvx2) return "avx2";
+  if (TanhKernelForCpu() == TanhAvx512) return "avx512f";
+  if (TanhKernelForCpu() == TanhAvx2) return "avx2";
   return "sse2";
 }
 
@@ -201,7 +199,7 @@ void MultiplyByDerivative(Activation activation, const double* outputs, double* 
   switch (activation) {
     case Activation::kTanh:
     case Activation::kLogistic:
-    case Activation::kElliott: kDerivativeKernel(activation, outputs, deltas, count); return;
+    case Activation::kElliott: DerivativeKernelForCpu()(activation, outputs, deltas, count); return;
     case Activation::kLinear: return;
     case Activation::kRelu:
       for (Eigen::Index i = 0; i < count; ++i) deltas[i] = outputs[i] > 0.0 ? deltas[i] : 0.0;

@@ -23,6 +23,11 @@ namespace propsense::train {
 // the plain unscaled sums of objective.h. J^T J is accumulated block by block of samples
 // (an (outputs * block) x P Jacobian slice at a time), never the full m x P Jacobian.
 //
+// Performance: samples are processed in cache-sized blocks; inside a block values are stored
+// neuron by neuron so that SIMD kernels (SSE2 / AVX2+FMA / AVX-512F, chosen at start-up; see
+// NetworkKernelName) run across samples. bench/bench_gradient measures it. Not thread-safe: one
+// objective per thread (the workspace is per object).
+//
 // The workspace is sized once at construction; Evaluate, EvaluateNormalEquations and
 // EvaluateSample allocate nothing (tests/train_nomalloc proves it) provided the output vectors and
 // matrices already have the right size.
