@@ -26,6 +26,32 @@ __attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Dense, PROPS
     const double b1 = bias != nullptr ? bias[j + 1] : 0.0;
     const double b2 = bias != nullptr ? bias[j + 2] : 0.0;
     const double b3 = bias != nullptr ? bias[j + 3] : 0.0;
+    if (cols <= 2 && !accumulate) {
+      // Narrow layers (2 inputs; back-propagation from 1 output): weights stay in registers.
+      const double* w0 = w + j * w_row_step;
+      const V w00 = V{} + w0[0], w10 = V{} + w0[w_row_step];
+      const V w20 = V{} + w0[2 * w_row_step], w30 = V{} + w0[3 * w_row_step];
+      const double* w1 = w0 + w_col_step;
+      const V w01 = cols == 2 ? V{} + w1[0] : V{};
+      const V w11 = cols == 2 ? V{} + w1[w_row_step] : V{};
+      const V w21 = cols == 2 ? V{} + w1[2 * w_row_step] : V{};
+      const V w31 = cols == 2 ? V{} + w1[3 * w_row_step] : V{};
+      const double* in1 = cols == 2 ? in + in_stride : in;
+      for (Eigen::Index s = 0; s < vector_end; s += kW) {
+        V x0, x1;
+        __builtin_memcpy(&x0, in + s, sizeof(V));
+        __builtin_memcpy(&x1, in1 + s, sizeof(V));
+        const V a0 = b0 + w00 * x0 + w01 * x1;
+        const V a1 = b1 + w10 * x0 + w11 * x1;
+        const V a2 = b2 + w20 * x0 + w21 * x1;
+        const V a3 = b3 + w30 * x0 + w31 * x1;
+        __builtin_memcpy(o0 + s, &a0, sizeof(V));
+        __builtin_memcpy(o1 + s, &a1, sizeof(V));
+        __builtin_memcpy(o2 + s, &a2, sizeof(V));
+        __builtin_memcpy(o3 + s, &a3, sizeof(V));
+      }
+      continue;
+    }
     for (Eigen::Index s = 0; s < vector_end; s += kW) {
       V a0, a1, a2, a3;
       if (accumulate) {
@@ -91,7 +117,60 @@ __attribute__((target(PROPSENSE_KERNEL_TARGET))) void PROPSENSE_CAT(Outer, PROPS
   typedef double V __attribute__((vector_size(PROPSENSE_KERNEL_WIDTH * 8)));
   constexpr Eigen::Index kW = PROPSENSE_KERNEL_WIDTH;
   const Eigen::Index vector_end = count - count % kW;
-  for (int j = 0; j < rows; ++j) {
+  int j0 = 0;
+  if (cols <= 3) {
+    // Narrow layers: four neurons at a time share every input load.
+    for (; j0 + 4 <= rows; j0 += 4) {
+      const double* d0 = d + (j0 + 0) * d_stride;
+      const double* d1 = d + (j0 + 1) * d_stride;
+      const double* d2 = d + (j0 + 2) * d_stride;
+      const double* d3 = d + (j0 + 3) * d_stride;
+      for (int i = 0; i <= cols; ++i) {  // i == cols: the bias (a column of ones)
+        if (i == cols && g_bias == nullptr) break;
+        const double* xi = i < cols ? a + i * a_stride : nullptr;
+        V s0 = V{}, s1 = V{}, s2 = V{}, s3 = V{};
+        for (Eigen::Index s = 0; s < vector_end; s += kW) {
+          V v0, v1, v2, v3, x;
+          __builtin_memcpy(&v0, d0 + s, sizeof(V));
+          __builtin_memcpy(&v1, d1 + s, sizeof(V));
+          __builtin_memcpy(&v2, d2 + s, sizeof(V));
+          __builtin_memcpy(&v3, d3 + s, sizeof(V));
+          if (xi != nullptr) {
+            __builtin_memcpy(&x, xi + s, sizeof(V));
+            s0 += v0 * x;
+            s1 += v1 * x;
+            s2 += v2 * x;
+            s3 += v3 * x;
+          } else {
+            s0 += v0;
+            s1 += v1;
+            s2 += v2;
+            s3 += v3;
+          }
+        }
+        double t0 = 0.0, t1 = 0.0, t2 = 0.0, t3 = 0.0;
+        for (Eigen::Index k = 0; k < kW; ++k) {
+          t0 += s0[k];
+          t1 += s1[k];
+          t2 += s2[k];
+          t3 += s3[k];
+        }
+        for (Eigen::Index s = vector_end; s < count; ++s) {
+          const double x = xi != nullptr ? xi[s] : 1.0;
+          t0 += d0[s] * x;
+          t1 += d1[s] * x;
+          t2 += d2[s] * x;
+          t3 += d3[s] * x;
+        }
+        double* target = i < cols ? g + i * rows + j0 : g_bias + j0;
+        target[0] += t0;
+        target[1] += t1;
+        target[2] += t2;
+        target[3] += t3;
+      }
+    }
+  }
+  for (int j = j0; j < rows; ++j) {
     const double* dj = d + j * d_stride;
     int i = 0;
     for (; i + 4 <= cols; i += 4) {
