@@ -28,7 +28,7 @@ constexpr double kLog2e = 1.4426950408889634073599;
 #undef PROPSENSE_TANH_WIDTH
 
 #define PROPSENSE_TANH_NAME TanhAvx2
-#define PROPSENSE_TANH_TARGET "avx2"
+#define PROPSENSE_TANH_TARGET "avx2,fma"
 #define PROPSENSE_TANH_WIDTH 4
 #include "internal/tanh_kernel.inc"
 #undef PROPSENSE_TANH_NAME
@@ -83,11 +83,11 @@ DerivativeKernel DerivativeKernelForCpu() {
 
 using TanhKernel = void (*)(double*, Eigen::Index);
 
-// The widest kernel this CPU runs (results are bit-identical across kernels).
+// The widest kernel this CPU runs.
 TanhKernel SelectTanhKernel() {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f")) return TanhAvx512;
-  if (__builtin_cpu_supports("avx2")) return TanhAvx2;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return TanhAvx2;
   return TanhSse2;
 }
 TanhKernel TanhKernelForCpu() {
@@ -157,7 +157,7 @@ void FastTanh(double* values, Eigen::Index count) { TanhKernelForCpu()(values, c
 bool FastTanhKernelSupported(int kernel) {
   __builtin_cpu_init();
   if (kernel == 0) return true;
-  if (kernel == 1) return __builtin_cpu_supports("avx2");
+  if (kernel == 1) return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   if (kernel == 2) return __builtin_cpu_supports("avx512f");
   return false;
 }

@@ -139,20 +139,23 @@ TEST(FastTanh, IsOddAndHandlesSpecialValues) {
 namespace propsense::train {
 namespace {
 
-TEST(FastTanh, EveryInstructionSetKernelGivesBitIdenticalResults) {
+TEST(FastTanh, EveryInstructionSetKernelIsWithinTheStatedUlp) {
   std::vector<double> x;
-  for (int i = -5003; i <= 5003; ++i) x.push_back(i * 3.3e-3);  // odd count: ragged tails
-  std::vector<double> reference = x;
-  FastTanhWithKernel(0, reference.data(), static_cast<Eigen::Index>(reference.size()));
-  for (int kernel : {1, 2}) {
+  for (int i = -200003; i <= 200003; ++i) x.push_back(i * 1.03e-4);  // odd count: ragged tails
+  for (int kernel : {0, 1, 2}) {
     if (!FastTanhKernelSupported(kernel)) continue;
     std::vector<double> y = x;
     FastTanhWithKernel(kernel, y.data(), static_cast<Eigen::Index>(y.size()));
-    EXPECT_EQ(y, reference) << "kernel " << kernel;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, UlpError(y[i], std::tanh(x[i])));
+    EXPECT_LE(worst, kFastTanhMaxUlp) << "kernel " << kernel;
   }
   std::vector<double> dispatched = x;
   FastTanh(dispatched.data(), static_cast<Eigen::Index>(dispatched.size()));
-  EXPECT_EQ(dispatched, reference) << FastTanhKernelName();
+  std::vector<double> chosen = x;
+  const int kernel = FastTanhKernelName() == "avx512f" ? 2 : FastTanhKernelName() == "avx2" ? 1 : 0;
+  FastTanhWithKernel(kernel, chosen.data(), static_cast<Eigen::Index>(chosen.size()));
+  EXPECT_EQ(dispatched, chosen) << FastTanhKernelName();
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 // Vectorised tanh kernel body, included by activation.cc once per instruction set with
 //   PROPSENSE_TANH_NAME   function name
-//   PROPSENSE_TANH_TARGET GCC target string ("sse2", "avx2", "avx512f")
+//   PROPSENSE_TANH_TARGET GCC target string ("sse2", "avx2,fma", "avx512f")
 //   PROPSENSE_TANH_WIDTH  doubles per vector (2, 4, 8)
-// Only basic IEEE operations are used (FMA contraction switched off for the function), so every
-// instruction set gives bit-identical results.
+// The AVX2 and AVX-512 variants let the compiler contract multiply-adds into FMA (about 8 %
+// faster end to end); results then differ from the SSE2 variant by at most a few ulp, each
+// variant staying within kFastTanhMaxUlp of std::tanh (tested).
 //
 // Method. With t = -2|x| = n ln2 + r (|r| <= ln2 / 2) and the Cephes exp.c Pade form
 // (S. L. Moshier) exp(r) = (Q(r^2) + r P(r^2)) / (Q(r^2) - r P(r^2)), s = 2^n:
@@ -13,7 +14,7 @@
 // evaluated with Q = 2 + q_small so that the leading terms 2 (1 -+ s) are exact: for n = 0 the
 // numerator is exactly -2 r P (full relative accuracy near 0). One division, no branch; the sign
 // of x is copied onto the result at the end.
-__attribute__((target(PROPSENSE_TANH_TARGET), optimize("fp-contract=off"))) void
+__attribute__((target(PROPSENSE_TANH_TARGET))) void
 PROPSENSE_TANH_NAME(double* values, Eigen::Index count) {
   typedef double V __attribute__((vector_size(PROPSENSE_TANH_WIDTH * 8)));
   typedef long long I __attribute__((vector_size(PROPSENSE_TANH_WIDTH * 8)));

@@ -38,15 +38,15 @@ void MultiplyByDerivative(Activation activation, const Eigen::Ref<const Matrix>&
 // Method: tanh|x| = -expm1(-2|x|) / (2 + expm1(-2|x|)) with expm1 from the Cephes exp.c Pade
 // form (S. L. Moshier) after reduction -2|x| = n ln2 + r, arranged so that one division per
 // element suffices and small |x| keeps full relative accuracy (libtrain/src/internal/
-// tanh_kernel.inc). SSE2, AVX2 and AVX-512F kernels are chosen at start-up and give
-// bit-identical results. Stated accuracy: within kFastTanhMaxUlp units in the last place of
+// tanh_kernel.inc). SSE2, AVX2+FMA and AVX-512F kernels are chosen at start-up (the FMA ones may
+// differ from SSE2 by a few ulp; results are deterministic on a given CPU). Stated accuracy: within kFastTanhMaxUlp units in the last place of
 // std::tanh over the whole double range (tested in activation_test.cc; a 4M-point sweep of
 // [0, 20] measured max 4.0, 99.99 % below 3); exactly +-1 for |x| >~ 19.1; -0 and NaN propagate.
 inline constexpr double kFastTanhMaxUlp = 4.0;
 void FastTanh(double* values, Eigen::Index count);
 double FastTanh(double x);
-// The kernel FastTanh dispatches to on this CPU: "sse2", "avx2" or "avx512f" (chosen at start-up;
-// all give bit-identical results). Kernel 0 = sse2, 1 = avx2, 2 = avx512f; for tests.
+// The kernel FastTanh dispatches to on this CPU: "sse2", "avx2" or "avx512f" (chosen at
+// start-up). Kernel 0 = sse2, 1 = avx2 (+fma), 2 = avx512f; for tests.
 std::string_view FastTanhKernelName();
 bool FastTanhKernelSupported(int kernel);
 void FastTanhWithKernel(int kernel, double* values, Eigen::Index count);  // kernel must be supported
