@@ -7,7 +7,8 @@
 #                          [--seconds S] [--linear-growth]
 #
 # --install   apt-get install the peers (python3-numpy python3-scipy python3-sklearn
-#             python3-torch libfann-dev); without it, missing peers are skipped.
+#             python3-torch libfann-dev libopenblas0-pthread, so numpy and sklearn get an optimised
+#             BLAS); without it, missing peers are skipped.
 # Prints every RESULT line and a table of samples x epochs per second with propsense's ratio to
 # each peer and to the fastest peer.
 set -euo pipefail
@@ -35,7 +36,7 @@ done
 if [[ $install == 1 ]]; then
   apt-get update
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-    python3-numpy python3-scipy python3-sklearn python3-torch libfann-dev
+    python3-numpy python3-scipy python3-sklearn python3-torch libfann-dev libopenblas0-pthread
 fi
 
 bench="$build_dir/bench/bench_gradient"
