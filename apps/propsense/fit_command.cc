@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "command.h"
 #include "propsense/plant/conventional_model.h"
@@ -25,6 +26,7 @@ struct FitArgs {
   std::vector<std::string> manoeuvres;
   std::string ship;
   std::string interpolation = "linear";
+  std::string fuel_index_column;
   int substeps = 1;
   double diameter_m = 0.0;
   double water_density_kgpm3 = 0.0;
@@ -40,33 +42,20 @@ struct FitArgs {
   bool no_constraints = false;
   bool report = false;
   bool fresh = false;
+  bool no_friction_fit = false;
 };
 
-std::string Default(const std::string& given, const std::string& dir, const std::string& name,
-                    bool only_if_exists) {
-  if (!given.empty() || dir.empty()) return given;
-  const std::filesystem::path p = std::filesystem::path(dir) / name;
-  if (only_if_exists && !std::filesystem::exists(p)) return "";
-  return p.string();
-}
-
 int RunFit(const FitArgs& a) {
-  plant::ConventionalFitOptions o;
-  o.target = plant::FitTargetFromString(a.target);
-  const bool all = o.target == plant::FitTarget::kAll;
-  o.open_water_csv = Default(a.open_water, a.data_dir, "open_water.csv", false);
-  o.towing_tank_csv = Default(a.towing_tank, a.data_dir, "towing_tank.csv", false);
-  o.sea_trials_csv = Default(a.sea_trials, a.data_dir, "sea_trials.csv", all);
-  o.manoeuvre_csvs = a.manoeuvres;
-  if (o.manoeuvre_csvs.empty() && !a.data_dir.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(a.data_dir) / "manoeuvres";
-    if (std::filesystem::is_directory(dir)) {
-      for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-        if (entry.path().extension() == ".csv") o.manoeuvre_csvs.push_back(entry.path().string());
-      }
-      std::sort(o.manoeuvre_csvs.begin(), o.manoeuvre_csvs.end());
-    }
-  }
+  // The ship configuration supplies what the data cannot: propeller diameter, water density,
+  // propeller count, and the component templates of the dynamics fit.
+  std::optional<plant::ShipConfig> config;
+  if (!a.ship.empty()) config = plant::LoadShipConfig(a.ship);
+  plant::ConventionalFitOptions o = plant::ConventionalFitOptionsFor(
+      plant::FitTargetFromString(a.target), a.data_dir, config ? &*config : nullptr);
+  if (!a.open_water.empty()) o.open_water_csv = a.open_water;
+  if (!a.towing_tank.empty()) o.towing_tank_csv = a.towing_tank;
+  if (!a.sea_trials.empty()) o.sea_trials_csv = a.sea_trials;
+  if (!a.manoeuvres.empty()) o.manoeuvre_csvs = a.manoeuvres;
   plant::SolverOptions solver;
   solver.loss = plant::RobustLossFromString(a.loss);
   solver.loss_scale = a.loss_scale;
@@ -78,33 +67,15 @@ int RunFit(const FitArgs& a) {
   if (a.nominal_displacement_t > 0.0) o.resistance.nominal_displacement_t = a.nominal_displacement_t;
   o.open_water.use_split = o.resistance.use_split = o.propulsion.use_split = a.split;
   o.open_water.enforce_constraints = !a.no_constraints;
-  o.open_water.diameter_m = a.diameter_m;
-  o.open_water.water_density_kgpm3 = a.water_density_kgpm3;
-  o.propulsion.propeller_count = a.propeller_count;
+  if (a.diameter_m != 0.0) o.open_water.diameter_m = a.diameter_m;
+  if (a.water_density_kgpm3 != 0.0) o.open_water.water_density_kgpm3 = a.water_density_kgpm3;
+  if (a.propeller_count != 0) o.propulsion.propeller_count = a.propeller_count;
   o.dynamics.solver = solver;
   o.dynamics.substeps = a.substeps;
+  if (a.no_friction_fit) o.dynamics.fit_friction = false;
+  if (!a.fuel_index_column.empty()) o.dynamics.fuel_index_column = a.fuel_index_column;
   o.dynamics.interpolation = a.interpolation == "hold" ? plant::InputInterpolation::kZeroOrderHold
                                                        : plant::InputInterpolation::kLinear;
-  if (!a.ship.empty()) {
-    // The ship configuration supplies what the data cannot: propeller diameter, water
-    // density, propeller count (unless given), and the component templates of the dynamics fit.
-    const plant::ShipConfig config = plant::LoadShipConfig(a.ship);
-    if (o.open_water.diameter_m == 0.0) {
-      o.open_water.diameter_m = config.propeller_kind == plant::PropellerModelKind::kBSeries
-                                    ? config.b_series.diameter_m
-                                    : config.bilinear.diameter_m;
-    }
-    if (o.open_water.water_density_kgpm3 == 0.0) {
-      o.open_water.water_density_kgpm3 = config.hull.water_density_kgpm3;
-    }
-    if (o.propulsion.propeller_count == 0) {
-      o.propulsion.propeller_count = config.ship_motion.propeller_count;
-    }
-    o.dynamics.engine = config.engine;
-    o.dynamics.shaft = config.shaft;
-    o.dynamics.ship = config.ship_motion;
-    o.dynamics.propulsion_factors = plant::BuildShip(config)->propulsion_factors;
-  }
 
   plant::ConventionalModel previous;
   if (!a.fresh && std::filesystem::exists(a.out)) previous = plant::LoadConventionalModel(a.out);
@@ -171,6 +142,8 @@ CommandRun SetupFit(CLI::App& parent) {
   cmd->add_option("--interpolation", args->interpolation,
                   "dynamics: measured inputs between samples: linear | hold")
       ->check(CLI::IsMember({"linear", "hold"}));
+  cmd->add_option("--fuel-index-column", args->fuel_index_column,
+                  "dynamics: input channel of the diesel fit (default meas_fuel_index)");
   cmd->add_option("--substeps", args->substeps, "dynamics: RK4 steps per sample interval");
   cmd->add_option("--diameter-m", args->diameter_m, "propeller diameter [m] (open-water: required)");
   cmd->add_option("--water-density-kgpm3", args->water_density_kgpm3,
@@ -191,6 +164,8 @@ CommandRun SetupFit(CLI::App& parent) {
   cmd->add_option("--split", args->split, "use only rows whose split column equals this");
   cmd->add_flag("--no-constraints", args->no_constraints,
                 "do not enforce dK_T/dJ <= 0, K_Q > 0, eta0 < 1");
+  cmd->add_flag("--no-friction-fit", args->no_friction_fit,
+                "dynamics: hold the shaft friction at the --ship values instead of fitting it");
   cmd->add_flag("--report", args->report, "print the full report of every fit");
   cmd->add_flag("--fresh", args->fresh, "ignore an existing --out file instead of updating it");
   return [args, cmd]() -> int {

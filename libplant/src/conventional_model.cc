@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "propsense/plant/ship_config.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
@@ -733,8 +735,16 @@ void FitDynamicsSection(const ConventionalFitOptions& options, ConventionalModel
   d.friction_static_nm_se = r.friction_static_nm_se;
   d.friction_viscous_nm_per_rps = r.friction_viscous_nm_per_rps;
   d.friction_viscous_nm_per_rps_se = r.friction_viscous_nm_per_rps_se;
-  d.surge_mass_kg = r.surge_mass_kg;
-  d.surge_mass_kg_se = r.surge_mass_kg_se;
+  if (o.fit_surge) {
+    // m - X_udot at the model's nominal displacement (the benchmark's mass, seed eq. 15), from
+    // the fitted added-mass coefficient (FitDynamics reports it at the first manoeuvre's).
+    const double nominal_t = model->hull->nominal.displacement_t;
+    ShipMotionParameters unit = o.ship;
+    unit.added_mass_coefficient = 1.0;
+    const ShipMotion motion(unit, o.resistance, o.propulsion_factors);
+    d.surge_mass_kg = motion.Mass(nominal_t) + r.added_mass_coefficient * motion.AddedMass(nominal_t);
+    d.surge_mass_kg_se = r.added_mass_coefficient_se * motion.AddedMass(nominal_t);
+  }
   model->dynamics = d;
   for (FitSummary s : r.summaries) {
     s.notes.push_back(factors_note);
@@ -743,6 +753,39 @@ void FitDynamicsSection(const ConventionalFitOptions& options, ConventionalModel
 }
 
 }  // namespace
+
+ConventionalFitOptions ConventionalFitOptionsFor(FitTarget target, const std::string& data_dir,
+                                                 const ShipConfig* ship) {
+  ConventionalFitOptions o;
+  o.target = target;
+  if (!data_dir.empty()) {
+    const std::filesystem::path dir(data_dir);
+    o.open_water_csv = (dir / "open_water.csv").string();
+    o.towing_tank_csv = (dir / "towing_tank.csv").string();
+    // `all` fits the propulsion factors and the dynamics only when their data is there.
+    const std::filesystem::path trials = dir / "sea_trials.csv";
+    if (target != FitTarget::kAll || std::filesystem::exists(trials)) o.sea_trials_csv = trials.string();
+    const std::filesystem::path manoeuvres = dir / "manoeuvres";
+    if (std::filesystem::is_directory(manoeuvres)) {
+      for (const auto& entry : std::filesystem::directory_iterator(manoeuvres)) {
+        if (entry.path().extension() == ".csv") o.manoeuvre_csvs.push_back(entry.path().string());
+      }
+      std::sort(o.manoeuvre_csvs.begin(), o.manoeuvre_csvs.end());
+    }
+  }
+  if (ship != nullptr) {
+    o.open_water.diameter_m = ship->propeller_kind == PropellerModelKind::kBSeries
+                                  ? ship->b_series.diameter_m
+                                  : ship->bilinear.diameter_m;
+    o.open_water.water_density_kgpm3 = ship->hull.water_density_kgpm3;
+    o.propulsion.propeller_count = ship->ship_motion.propeller_count;
+    o.dynamics.engine = ship->engine;
+    o.dynamics.shaft = ship->shaft;
+    o.dynamics.ship = ship->ship_motion;
+    o.dynamics.propulsion_factors = BuildShip(*ship)->propulsion_factors;
+  }
+  return o;
+}
 
 ConventionalModel RunConventionalFit(const ConventionalFitOptions& options,
                                      const ConventionalModel& previous) {

@@ -114,6 +114,12 @@ class TrajectoryModel : public internal::ResidualModel {
   virtual bool Setup(const double* x) = 0;
   virtual double Rate(const Series& s, Eigen::Index i, double alpha, double state) const = 0;
   virtual double Measured(const Series& s, Eigen::Index i) const = 0;
+  // RK4 steps over a sample interval of dt (the options' substeps unless the component needs
+  // more for a stable step).
+  virtual int Substeps(double dt) const {
+    (void)dt;
+    return options_.substeps;
+  }
 
   void FillMeasured() {
     measured_.resize(total_);
@@ -139,8 +145,9 @@ class TrajectoryModel : public internal::ResidualModel {
       for (Eigen::Index i = 0; i + 1 < s.time_s.size(); ++i) {
         const double t0 = s.time_s[i];
         const double dt = s.time_s[i + 1] - t0;
-        const double h = dt / options_.substeps;
-        for (int k = 0; k < options_.substeps; ++k) {
+        const int substeps = Substeps(dt);
+        const double h = dt / substeps;
+        for (int k = 0; k < substeps; ++k) {
           const double tk = t0 + k * h;
           stepper.DoStep(
               [&](const Scalar1& y, double t, Scalar1* dydt) {
@@ -175,17 +182,27 @@ class DieselModel final : public TrajectoryModel {
     p.max_fuel_torque_fraction = x[0] / rated_torque;
     p.torque_time_constant_s = x[1];
     std::string error;
-    if (!p.IsValid(&error)) return false;
+    if (!p.IsValid(&error) || !(x[1] > 0.0)) return false;
     engine_.emplace(p);
+    time_constant_s_ = x[1];
     return true;
   }
   double Rate(const Series& s, Eigen::Index i, double alpha, double state) const override {
     return engine_->TorqueRate(state, At(s.fuel_index, i, alpha, options_.interpolation), 0.0);
   }
   double Measured(const Series& s, Eigen::Index i) const override { return s.engine_torque_nm[i]; }
+  // RK4 on dQ/dt = (K_y Y - Q) / tau_c is stable only for h < 2.78 tau_c; the engine lag
+  // (0.12 s for the ferry) is far below a 1 s log period, so step at h <= tau_c / 2 (at most
+  // kMaxSubsteps steps per interval; beyond that the trajectory fails and Ceres backs off).
+  int Substeps(double dt) const override {
+    constexpr int kMaxSubsteps = 400;
+    const double needed = std::ceil(2.0 * dt / time_constant_s_);
+    return std::max(options_.substeps, static_cast<int>(std::min<double>(needed, kMaxSubsteps)));
+  }
 
  private:
   std::optional<DieselEngine> engine_;
+  double time_constant_s_ = 1.0;
 };
 
 // Seed eq. 9 with the shaft component; Q_eng measured, Q_prop from the propeller at the
@@ -403,8 +420,10 @@ DynamicsFitResult FitDynamics(const std::vector<train::Table>& manoeuvres,
     result.shaft_inertia_kgm2_se = s.standard_errors[0];
     result.friction_static_nm = options.fit_friction ? x[1] : sp.friction_static_nm;
     result.friction_viscous_nm_per_rps = options.fit_friction ? x[2] : sp.friction_viscous_nm_per_rps;
-    result.friction_static_nm_se = options.fit_friction ? s.standard_errors[1] : 0.0;
-    result.friction_viscous_nm_per_rps_se = options.fit_friction ? s.standard_errors[2] : 0.0;
+    // Not fitted: no standard error (NaN), not an exact value.
+    const double not_fitted = std::numeric_limits<double>::quiet_NaN();
+    result.friction_static_nm_se = options.fit_friction ? s.standard_errors[1] : not_fitted;
+    result.friction_viscous_nm_per_rps_se = options.fit_friction ? s.standard_errors[2] : not_fitted;
     if (!options.fit_friction) s.notes.push_back("friction held at the shaft template's values");
     result.summaries.push_back(std::move(s));
   }

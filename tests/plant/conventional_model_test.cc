@@ -2,6 +2,7 @@
 // benchmark components, and the identification run on files.
 #include "propsense/plant/conventional_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -11,6 +12,9 @@
 #include "propsense/plant/hull.h"
 #include "propsense/plant/integrator.h"
 #include "propsense/plant/propulsion_plant.h"
+#include "propsense/plant/scenario.h"
+#include "propsense/plant/ship_config.h"
+#include "propsense/plant/simulator.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
@@ -268,6 +272,174 @@ TEST(RunConventionalFit, MissingInputFileForTheTargetIsNamed) {
   }
   EXPECT_EQ(FitTargetFromString("propulsion-factors"), FitTarget::kPropulsionFactors);
   EXPECT_THROW(FitTargetFromString("everything"), InputError);
+}
+
+// ---- The shipped models/conventional.json ----------------------------------------------------
+
+std::filesystem::path SourceDir() { return std::filesystem::path(PROPSENSE_SOURCE_DIR); }
+
+ConventionalModel LoadShippedModel() {
+  return LoadConventionalModel((SourceDir() / "models" / "conventional.json").string());
+}
+
+// Relative agreement of two coefficient vectors (absolute below 1e-12 of the vector's scale).
+void ExpectClose(const std::vector<double>& a, const std::vector<double>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  double scale = 0.0;
+  for (double v : b) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(b[i]) + 1e-12 * scale) << what << "[" << i << "]";
+  }
+}
+void ExpectClose(double a, double b, const std::string& what) {
+  ExpectClose(std::vector<double>{a}, std::vector<double>{b}, what);
+}
+std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// Issue 5: the shipped file is what `propsense fit all --data datasets --ship
+// datasets/ships/ferry.json` produces; the fits are deterministic, so a refit from the shipped
+// datasets must reproduce every coefficient and the data hashes.
+TEST(ShippedConventionalModel, IsWhatFitAllProducesFromTheShippedDatasetsSlow) {
+  const ShipConfig ferry = LoadShipConfig((SourceDir() / "datasets" / "ships" / "ferry.json").string());
+  const ConventionalModel refit = RunConventionalFit(
+      ConventionalFitOptionsFor(FitTarget::kAll, (SourceDir() / "datasets").string(), &ferry));
+  const ConventionalModel shipped = LoadShippedModel();
+
+  ASSERT_EQ(shipped.sources.size(), refit.sources.size());
+  for (std::size_t i = 0; i < refit.sources.size(); ++i) {
+    const DataSource& a = shipped.sources[i];
+    const DataSource& b = refit.sources[i];
+    EXPECT_EQ(a.role, b.role);
+    // The shipped file records the paths as given on the command line (relative to the repo).
+    EXPECT_EQ(std::filesystem::path(a.path).filename(), std::filesystem::path(b.path).filename());
+    EXPECT_EQ(a.sha256, b.sha256) << b.path << " changed since models/conventional.json was fitted";
+    EXPECT_EQ(a.sha256, Sha256Hex(ReadFileToString(b.path)));
+    EXPECT_EQ(a.rows, b.rows) << b.path;
+  }
+
+  ASSERT_TRUE(shipped.propeller && refit.propeller);
+  const ConventionalPropeller& p = *shipped.propeller;
+  const ConventionalPropeller& q = *refit.propeller;
+  EXPECT_EQ(p.diameter_m, q.diameter_m);
+  EXPECT_EQ(p.water_density_kgpm3, q.water_density_kgpm3);
+  ExpectClose(p.thrust_nn, q.thrust_nn, "propeller.thrust_nn");
+  ExpectClose(p.thrust_nva, q.thrust_nva, "propeller.thrust_nva");
+  ExpectClose(p.torque_nn, q.torque_nn, "propeller.torque_nn");
+  ExpectClose(p.torque_nva, q.torque_nva, "propeller.torque_nva");
+  ExpectClose(p.kt_surface.coefficients, q.kt_surface.coefficients, "propeller.kt_surface");
+  ExpectClose(p.kq_surface.coefficients, q.kq_surface.coefficients, "propeller.kq_surface");
+
+  ASSERT_TRUE(shipped.hull && refit.hull);
+  EXPECT_EQ(shipped.hull->nominal.displacement_t, refit.hull->nominal.displacement_t);
+  ExpectClose(shipped.hull->nominal.coefficients, refit.hull->nominal.coefficients, "hull.nominal");
+  ASSERT_EQ(shipped.hull->by_displacement.size(), refit.hull->by_displacement.size());
+  for (std::size_t i = 0; i < refit.hull->by_displacement.size(); ++i) {
+    ExpectClose(shipped.hull->by_displacement[i].coefficients,
+                refit.hull->by_displacement[i].coefficients, "hull.by_displacement");
+  }
+
+  ASSERT_EQ(shipped.propulsion_factors.has_value(), refit.propulsion_factors.has_value());
+  if (refit.propulsion_factors) {
+    ExpectClose(shipped.propulsion_factors->wake_fraction, refit.propulsion_factors->wake_fraction, "w");
+    ExpectClose(shipped.propulsion_factors->thrust_deduction, refit.propulsion_factors->thrust_deduction, "t");
+    EXPECT_EQ(shipped.propulsion_factors->wake_fraction_determined,
+              refit.propulsion_factors->wake_fraction_determined);
+    EXPECT_EQ(shipped.propulsion_factors->thrust_deduction_determined,
+              refit.propulsion_factors->thrust_deduction_determined);
+  }
+
+  ASSERT_TRUE(shipped.dynamics && refit.dynamics);
+  const ConventionalDynamics& d = *shipped.dynamics;
+  const ConventionalDynamics& e = *refit.dynamics;
+  ExpectClose(d.diesel_gain_nm, e.diesel_gain_nm, "K_y");
+  ExpectClose(d.diesel_time_constant_s, e.diesel_time_constant_s, "tau_c");
+  ExpectClose(d.shaft_inertia_kgm2, e.shaft_inertia_kgm2, "I");
+  ExpectClose(d.friction_static_nm, e.friction_static_nm, "Q_c");
+  ExpectClose(d.friction_viscous_nm_per_rps, e.friction_viscous_nm_per_rps, "c_v");
+  ExpectClose(d.surge_mass_kg, e.surge_mass_kg, "m - X_udot");
+
+  ASSERT_EQ(shipped.fits.size(), refit.fits.size());
+  for (std::size_t i = 0; i < refit.fits.size(); ++i) {
+    EXPECT_EQ(shipped.fits[i].name, refit.fits[i].name);
+    EXPECT_EQ(shipped.fits[i].success, refit.fits[i].success) << refit.fits[i].name;
+    ExpectClose(ToVector(shipped.fits[i].parameters), ToVector(refit.fits[i].parameters),
+                refit.fits[i].name);
+  }
+}
+
+// The ferry's configuration with the conventional components of the shipped model in place of
+// the true ship's (Holtrop-Mennen hull, B-series propeller, true engine and shaft dynamics).
+ShipConfig ConventionalShip(const ShipConfig& truth, const ConventionalModel& m) {
+  ShipConfig c = truth;
+  c.name = "conventional model of " + truth.name;
+  c.propeller_kind = PropellerModelKind::kBilinear;
+  c.bilinear = ToBilinearCoefficients(m);
+  c.resistance_kind = ResistanceModelKind::kConventional;
+  c.conventional_resistance = ToConventionalResistanceLaw(m);
+  if (m.propulsion_factors && m.propulsion_factors->wake_fraction_determined &&
+      m.propulsion_factors->thrust_deduction_determined) {
+    c.factors_kind = PropulsionFactorsKind::kFixed;
+    c.fixed_wake_fraction = m.propulsion_factors->wake_fraction;
+    c.fixed_thrust_deduction = m.propulsion_factors->thrust_deduction;
+  }
+  const ConventionalDynamics& d = m.dynamics.value();
+  const double rated_torque_nm =
+      truth.engine.rated_power_w / (2.0 * 3.14159265358979323846 * truth.engine.rated_speed_rps);
+  c.engine.max_fuel_torque_fraction = d.diesel_gain_nm / rated_torque_nm;
+  c.engine.torque_time_constant_s = d.diesel_time_constant_s;
+  c.shaft.inertia_kgm2 = d.shaft_inertia_kgm2;
+  c.shaft.friction_static_nm = d.friction_static_nm;
+  c.shaft.friction_viscous_nm_per_rps = d.friction_viscous_nm_per_rps;
+  // m - X_udot at the nominal displacement back to the added-mass coefficient of ShipMotion.
+  ShipMotionParameters unit = truth.ship_motion;
+  unit.added_mass_coefficient = 1.0;
+  const ShipMotion motion(unit, std::make_shared<ConventionalResistance>(c.conventional_resistance),
+                          std::make_shared<FixedPropulsionFactors>(0.1, 0.1));
+  const double displacement_t = m.hull->nominal.displacement_t;
+  c.ship_motion.added_mass_coefficient =
+      (d.surge_mass_kg - motion.Mass(displacement_t)) / motion.AddedMass(displacement_t);
+  return c;
+}
+
+TEST(ShippedConventionalModel, BuildsTheConventionalPlantAtTheNominalFullLoadMass) {
+  const ConventionalModel m = LoadShippedModel();
+  const BilinearCoefficients b = ToBilinearCoefficients(m);
+  EXPECT_DOUBLE_EQ(b.diameter_m, 5.0);
+  std::string error;
+  EXPECT_TRUE(b.IsValid(&error)) << error;
+  const ConventionalResistanceLaw law = ToConventionalResistanceLaw(m);
+  EXPECT_TRUE(law.IsValid(&error)) << error;
+  EXPECT_DOUBLE_EQ(law.fitted_displacement_t, 23500.0);
+  EXPECT_DOUBLE_EQ(NominalMassKg(m), 23.5e6);
+  // The fitted law against the towing-tank truth at full load (Holtrop-Mennen of the true
+  // ship), over the service range: the benchmark form is a few per cent off at most.
+  const ShipConfig ferry = LoadShipConfig((SourceDir() / "datasets" / "ships" / "ferry.json").string());
+  const auto truth = BuildShip(ferry);
+  const ConventionalResistance conventional(law);
+  for (double u : {5.0, 7.0, 9.0}) {
+    EXPECT_NEAR(conventional.Resistance(u, 23500.0) / truth->resistance->Resistance(u, 23500.0), 1.0, 0.05)
+        << "u = " << u;
+  }
+}
+
+// A short run of the conventional plant (bilinear propeller, R(u) law, fitted dynamics) through
+// the simulator, beside the true ship on the same scenario: both hold the demanded speed, and the
+// conventional model's brake power is close to the true ship's at full load.
+TEST(ShippedConventionalModel, DrivesTheSimulatorLikeTheTrueShipAtFullLoad) {
+  const ShipConfig ferry = LoadShipConfig((SourceDir() / "datasets" / "ships" / "ferry.json").string());
+  const ShipConfig conventional = ConventionalShip(ferry, LoadShippedModel());
+  Scenario scenario =
+      LoadScenario((SourceDir() / "datasets" / "scenarios" / "speed_step_full_load.json").string());
+  scenario.duration_s = 600.0;
+  SimulationOptions options;
+  options.record_log = false;
+  const SimulationReport truth = Simulate(ferry, scenario, options);
+  const SimulationReport model = Simulate(conventional, scenario, options);
+  EXPECT_NEAR(model.initial.ship_speed_mps, 7.0, 0.05);
+  EXPECT_NEAR(model.initial.total_brake_power_w / truth.initial.total_brake_power_w, 1.0, 0.05);
+  EXPECT_NEAR(model.final.ship_speed_mps, truth.final.ship_speed_mps, 0.1);
+  EXPECT_NEAR(model.final.total_brake_power_w / truth.final.total_brake_power_w, 1.0, 0.05);
+  EXPECT_FALSE(model.final.propeller_extrapolated);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 
 namespace propsense::plant {
 
+struct ShipConfig;  // propsense/plant/ship_config.h
+
 struct DataSource {
   std::string role;    // "open_water", "towing_tank", "sea_trials", "manoeuvre"
   std::string path;    // as given on the command line
@@ -116,6 +118,15 @@ struct ConventionalFitOptions {
   DynamicsFitOptions dynamics;
   bool IsValid(std::string* error) const;    // names a missing input file for the target
 };
+
+// The options of `propsense fit <target> --data DIR --ship SHIP` before its other flags: the files
+// of a dataset folder (open_water.csv, towing_tank.csv, sea_trials.csv when present or needed,
+// manoeuvres/*.csv sorted by name; an empty data_dir leaves them empty) and, when ship is given,
+// what the data cannot supply: propeller diameter, water density, propeller count, and the
+// component templates and propulsion-factor model of the dynamics fit. models/conventional.json
+// is RunConventionalFit(ConventionalFitOptionsFor(kAll, "datasets", &ferry)).
+ConventionalFitOptions ConventionalFitOptionsFor(FitTarget target, const std::string& data_dir,
+                                                 const ShipConfig* ship);
 
 // Runs the fits of the target on the files, starting from `previous` (sections not fitted are
 // kept; a consumer of the open-water section, such as the propulsion factors, takes it from
