@@ -748,6 +748,11 @@ void FitDynamicsSection(const ConventionalFitOptions& options, ConventionalModel
   model->dynamics = d;
   for (FitSummary s : r.summaries) {
     s.notes.push_back(factors_note);
+    if (s.name == "dynamics.surge") {
+      s.notes.push_back("in the model: m - X_udot = " + train::FormatDouble(d.surge_mass_kg) +
+                        " kg at the nominal " + train::FormatDouble(model->hull->nominal.displacement_t) +
+                        " t (standard error " + train::FormatDouble(d.surge_mass_kg_se) + " kg)");
+    }
     model->fits.push_back(std::move(s));
   }
 }

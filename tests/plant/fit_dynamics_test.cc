@@ -119,6 +119,41 @@ TEST(FitDynamics, NoisyTorqueGivesDieselParametersWithinThreeStandardErrors) {
   EXPECT_NEAR(r.summaries[0].residuals.rmse, 2000.0 / testing::FerryShaft().gear_ratio, 100.0);
 }
 
+// At a 1 s log period the ferry's engine lag (0.12 s) is far below the sample interval: one RK4
+// step per interval is unstable there (h > 2.78 tau_c), so the diesel fit must sub-step. The
+// torque is the component's own ODE integrated finely under a slow fuel-index sine.
+TEST(FitDynamics, DieselFitOnOneSecondSamplesConvergesWithALagFarBelowTheSampleInterval) {
+  const DieselEngine engine(testing::FerryEngine());
+  auto fuel = [](double t) { return 0.62 + 0.08 * std::sin(kTwoPi * t / 40.0); };
+  const int samples = 301;
+  Eigen::MatrixXd v(samples, 3);
+  using Scalar1 = Eigen::Matrix<double, 1, 1>;
+  Scalar1 q;
+  q[0] = engine.torque_gain_nm() * fuel(0.0);
+  RungeKutta4<Scalar1> stepper;
+  double t = 0.0;
+  const double gear = testing::FerryShaft().gear_ratio;
+  for (int k = 0; k < samples; ++k) {
+    v.row(k) << t, fuel(t), gear * q[0];
+    for (int s = 0; s < 200; ++s) {
+      stepper.DoStep([&](const Scalar1& y, double time, Scalar1* dydt) {
+        (*dydt)[0] = engine.TorqueRate(y[0], fuel(time), 0.0);
+      }, &q, t, 0.005);
+      t += 0.005;
+    }
+  }
+  const train::Table log({"time_s", "meas_fuel_index", "meas_shaft_torque_nm"}, v);
+  DynamicsFitOptions o = Options();
+  o.fit_shaft = o.fit_surge = false;
+  const DynamicsFitResult r = FitDynamics({log}, o);
+  ASSERT_EQ(r.summaries.size(), 1u);
+  EXPECT_TRUE(r.summaries[0].success) << r.summaries[0].termination;
+  EXPECT_TRUE(std::isfinite(r.summaries[0].residuals.rmse));
+  EXPECT_NEAR(r.diesel_gain_nm / engine.torque_gain_nm(), 1.0, 1e-3);
+  // The lag's only trace at this period is K_y tau_c dY/dt (0.15 % of the torque): loose bound.
+  EXPECT_NEAR(r.diesel_time_constant_s / 0.12, 1.0, 0.25);
+}
+
 TEST(FitDynamics, MissingChannelIsNamed) {
   const train::Table log = SimulateManoeuvre(2.0);
   Eigen::MatrixXd v(log.num_rows(), 2);
