@@ -76,7 +76,7 @@ class TrajectoryModel : public internal::ResidualModel {
 
   bool Prepare(const double* x, bool need_jacobian) override {
     const int p = num_parameters();
-    if (!SimulateAll(x, &outputs_)) return false;
+    if (!Simulate(x, -1, &outputs_)) return false;
     if (!need_jacobian) return true;
     Eigen::VectorXd xp(p), plus(total_), minus(total_);
     for (int k = 0; k < p; ++k) {
@@ -84,15 +84,22 @@ class TrajectoryModel : public internal::ResidualModel {
       xp = Eigen::Map<const Eigen::VectorXd>(x, p);
       const bool can_up = x[k] + h <= upper_[k];
       const bool can_down = x[k] - h >= lower_[k];
+      // A shared parameter moves every manoeuvre; an initial state only its own (the other
+      // rows of its column are exactly zero), so only that manoeuvre is re-simulated.
+      const int only = k < shared_ ? -1 : k - shared_;
+      if (only >= 0) {
+        plus = outputs_;
+        minus = outputs_;
+      }
       if (can_up && can_down) {
         xp[k] = x[k] + h;
-        if (!SimulateAll(xp.data(), &plus)) return false;
+        if (!Simulate(xp.data(), only, &plus)) return false;
         xp[k] = x[k] - h;
-        if (!SimulateAll(xp.data(), &minus)) return false;
+        if (!Simulate(xp.data(), only, &minus)) return false;
         jacobian_.col(k) = (plus - minus) / (2.0 * h);
       } else {
         xp[k] = can_up ? x[k] + h : x[k] - h;
-        if (!SimulateAll(xp.data(), &plus)) return false;
+        if (!Simulate(xp.data(), only, &plus)) return false;
         jacobian_.col(k) = (plus - outputs_) / (xp[k] - x[k]);
       }
     }
@@ -133,12 +140,17 @@ class TrajectoryModel : public internal::ResidualModel {
   const DynamicsFitOptions& options_;
 
  private:
-  bool SimulateAll(const double* x, Eigen::VectorXd* out) {
+  // Simulates every manoeuvre (only < 0) or just manoeuvre `only` into its rows of *out.
+  bool Simulate(const double* x, int only, Eigen::VectorXd* out) {
     if (!Setup(x)) return false;
     Eigen::Index r = 0;
     RungeKutta4<Scalar1> stepper;
     for (std::size_t m = 0; m < series_.size(); ++m) {
       const Series& s = series_[m];
+      if (only >= 0 && static_cast<int>(m) != only) {
+        r += s.time_s.size();
+        continue;
+      }
       Scalar1 state;
       state[0] = x[shared_ + static_cast<int>(m)];
       (*out)[r++] = state[0];
