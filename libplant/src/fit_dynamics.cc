@@ -76,7 +76,7 @@ class TrajectoryModel : public internal::ResidualModel {
 
   bool Prepare(const double* x, bool need_jacobian) override {
     const int p = num_parameters();
-    if (!SimulateAll(x, &outputs_)) return false;
+    if (!Simulate(x, -1, &outputs_)) return false;
     if (!need_jacobian) return true;
     Eigen::VectorXd xp(p), plus(total_), minus(total_);
     for (int k = 0; k < p; ++k) {
@@ -84,15 +84,22 @@ class TrajectoryModel : public internal::ResidualModel {
       xp = Eigen::Map<const Eigen::VectorXd>(x, p);
       const bool can_up = x[k] + h <= upper_[k];
       const bool can_down = x[k] - h >= lower_[k];
+      // A shared parameter moves every manoeuvre; an initial state only its own (the other
+      // rows of its column are exactly zero), so only that manoeuvre is re-simulated.
+      const int only = k < shared_ ? -1 : k - shared_;
+      if (only >= 0) {
+        plus = outputs_;
+        minus = outputs_;
+      }
       if (can_up && can_down) {
         xp[k] = x[k] + h;
-        if (!SimulateAll(xp.data(), &plus)) return false;
+        if (!Simulate(xp.data(), only, &plus)) return false;
         xp[k] = x[k] - h;
-        if (!SimulateAll(xp.data(), &minus)) return false;
+        if (!Simulate(xp.data(), only, &minus)) return false;
         jacobian_.col(k) = (plus - minus) / (2.0 * h);
       } else {
         xp[k] = can_up ? x[k] + h : x[k] - h;
-        if (!SimulateAll(xp.data(), &plus)) return false;
+        if (!Simulate(xp.data(), only, &plus)) return false;
         jacobian_.col(k) = (plus - outputs_) / (xp[k] - x[k]);
       }
     }
@@ -114,6 +121,12 @@ class TrajectoryModel : public internal::ResidualModel {
   virtual bool Setup(const double* x) = 0;
   virtual double Rate(const Series& s, Eigen::Index i, double alpha, double state) const = 0;
   virtual double Measured(const Series& s, Eigen::Index i) const = 0;
+  // RK4 steps over a sample interval of dt (the options' substeps unless the component needs
+  // more for a stable step).
+  virtual int Substeps(double dt) const {
+    (void)dt;
+    return options_.substeps;
+  }
 
   void FillMeasured() {
     measured_.resize(total_);
@@ -127,20 +140,26 @@ class TrajectoryModel : public internal::ResidualModel {
   const DynamicsFitOptions& options_;
 
  private:
-  bool SimulateAll(const double* x, Eigen::VectorXd* out) {
+  // Simulates every manoeuvre (only < 0) or just manoeuvre `only` into its rows of *out.
+  bool Simulate(const double* x, int only, Eigen::VectorXd* out) {
     if (!Setup(x)) return false;
     Eigen::Index r = 0;
     RungeKutta4<Scalar1> stepper;
     for (std::size_t m = 0; m < series_.size(); ++m) {
       const Series& s = series_[m];
+      if (only >= 0 && static_cast<int>(m) != only) {
+        r += s.time_s.size();
+        continue;
+      }
       Scalar1 state;
       state[0] = x[shared_ + static_cast<int>(m)];
       (*out)[r++] = state[0];
       for (Eigen::Index i = 0; i + 1 < s.time_s.size(); ++i) {
         const double t0 = s.time_s[i];
         const double dt = s.time_s[i + 1] - t0;
-        const double h = dt / options_.substeps;
-        for (int k = 0; k < options_.substeps; ++k) {
+        const int substeps = Substeps(dt);
+        const double h = dt / substeps;
+        for (int k = 0; k < substeps; ++k) {
           const double tk = t0 + k * h;
           stepper.DoStep(
               [&](const Scalar1& y, double t, Scalar1* dydt) {
@@ -175,17 +194,27 @@ class DieselModel final : public TrajectoryModel {
     p.max_fuel_torque_fraction = x[0] / rated_torque;
     p.torque_time_constant_s = x[1];
     std::string error;
-    if (!p.IsValid(&error)) return false;
+    if (!p.IsValid(&error) || !(x[1] > 0.0)) return false;
     engine_.emplace(p);
+    time_constant_s_ = x[1];
     return true;
   }
   double Rate(const Series& s, Eigen::Index i, double alpha, double state) const override {
     return engine_->TorqueRate(state, At(s.fuel_index, i, alpha, options_.interpolation), 0.0);
   }
   double Measured(const Series& s, Eigen::Index i) const override { return s.engine_torque_nm[i]; }
+  // RK4 on dQ/dt = (K_y Y - Q) / tau_c is stable only for h < 2.78 tau_c; the engine lag
+  // (0.12 s for the ferry) is far below a 1 s log period, so step at h <= tau_c / 2 (at most
+  // kMaxSubsteps steps per interval; beyond that the trajectory fails and Ceres backs off).
+  int Substeps(double dt) const override {
+    constexpr int kMaxSubsteps = 400;
+    const double needed = std::ceil(2.0 * dt / time_constant_s_);
+    return std::max(options_.substeps, static_cast<int>(std::min<double>(needed, kMaxSubsteps)));
+  }
 
  private:
   std::optional<DieselEngine> engine_;
+  double time_constant_s_ = 1.0;
 };
 
 // Seed eq. 9 with the shaft component; Q_eng measured, Q_prop from the propeller at the
@@ -403,8 +432,10 @@ DynamicsFitResult FitDynamics(const std::vector<train::Table>& manoeuvres,
     result.shaft_inertia_kgm2_se = s.standard_errors[0];
     result.friction_static_nm = options.fit_friction ? x[1] : sp.friction_static_nm;
     result.friction_viscous_nm_per_rps = options.fit_friction ? x[2] : sp.friction_viscous_nm_per_rps;
-    result.friction_static_nm_se = options.fit_friction ? s.standard_errors[1] : 0.0;
-    result.friction_viscous_nm_per_rps_se = options.fit_friction ? s.standard_errors[2] : 0.0;
+    // Not fitted: no standard error (NaN), not an exact value.
+    const double not_fitted = std::numeric_limits<double>::quiet_NaN();
+    result.friction_static_nm_se = options.fit_friction ? s.standard_errors[1] : not_fitted;
+    result.friction_viscous_nm_per_rps_se = options.fit_friction ? s.standard_errors[2] : not_fitted;
     if (!options.fit_friction) s.notes.push_back("friction held at the shaft template's values");
     result.summaries.push_back(std::move(s));
   }
