@@ -28,24 +28,10 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
   direction = -gradient;
   double previous_cost_change = 0.0;
   while (running) {
-    const double slope = gradient.dot(direction);
-    const double first_step = internal::FirstTrialStep(line_search, line_search_options,
-                                                       previous_cost_change, slope, true);
-    const LineSearchResult found =
-        LineSearch(line_search, line_search_options, f, *x, direction, cost, gradient,
-                   first_step, &x_new, &gradient_new);
-    monitor.CountCostEvaluations(found.num_cost_evaluations);
-    monitor.CountGradientEvaluations(found.num_gradient_evaluations);
-    if (found.step == 0.0) {
-      // No lower finite cost along the direction.
-      if (found.num_non_finite > 0) {
-        monitor.Stop(StopReason::kNonFiniteCost,
-                     "Line search met only non-finite costs; returning the last good iterate.");
-      } else {
-        monitor.Stop(StopReason::kMinStep);
-      }
-      break;
-    }
+    const LineSearchResult found = internal::SearchAlongDirection(
+        line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,
+        /*quasi_newton=*/true, monitor, &x_new, &gradient_new);
+    if (found.step == 0.0) break;  // no lower finite cost along the direction; monitor stopped
     previous_cost_change = found.cost - cost;
     s = x_new - *x;
     y = gradient_new - gradient;

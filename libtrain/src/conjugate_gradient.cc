@@ -53,24 +53,10 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
   double previous_cost_change = 0.0;
   while (running) {
     if (powell_beale) direction /= direction.norm();  // traincgb normalises (ref §2c)
-    const double slope = gradient.dot(direction);
-    const double first_step = internal::FirstTrialStep(line_search, line_search_options,
-                                                       previous_cost_change, slope, false);
-    const LineSearchResult found =
-        LineSearch(line_search, line_search_options, f, *x, direction, cost, gradient,
-                   first_step, &x_new, &gradient_new);
-    monitor.CountCostEvaluations(found.num_cost_evaluations);
-    monitor.CountGradientEvaluations(found.num_gradient_evaluations);
-    if (found.step == 0.0) {
-      // No lower finite cost along the direction.
-      if (found.num_non_finite > 0) {
-        monitor.Stop(StopReason::kNonFiniteCost,
-                     "Line search met only non-finite costs; returning the last good iterate.");
-      } else {
-        monitor.Stop(StopReason::kMinStep);
-      }
-      break;
-    }
+    const LineSearchResult found = internal::SearchAlongDirection(
+        line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,
+        /*quasi_newton=*/false, monitor, &x_new, &gradient_new);
+    if (found.step == 0.0) break;  // no lower finite cost along the direction; monitor stopped
     previous_cost_change = found.cost - cost;
     gradient_change = gradient_new - gradient;
     const double old_gradient_squared = gradient.squaredNorm();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "propsense/train/epoch_monitor.h"
 #include "propsense/train/line_search.h"
 
 namespace propsense::train::internal {
@@ -19,6 +20,34 @@ inline double FirstTrialStep(LineSearchType type, const LineSearchOptions& optio
     step = std::max(step, std::abs(2.0 * previous_cost_change / slope));
   }
   return step;
+}
+
+// One line-search step of a trainer (CG family, BFGS, OSS): first trial step, search along
+// `direction`, evaluation counts into the monitor. When no lower finite cost is found the monitor
+// is stopped (kNonFiniteCost if only non-finite points were met, else kMinStep) and the result's
+// step is 0; x and gradient are untouched, *x_new and *gradient_new hold the accepted point.
+inline LineSearchResult SearchAlongDirection(LineSearchType type, const LineSearchOptions& options,
+                                             DifferentiableFunction& f, const Vector& x,
+                                             const Vector& direction, double cost,
+                                             const Vector& gradient, double previous_cost_change,
+                                             bool quasi_newton, EpochMonitor& monitor,
+                                             Vector* x_new, Vector* gradient_new) {
+  const double slope = gradient.dot(direction);
+  const double first_step =
+      FirstTrialStep(type, options, previous_cost_change, slope, quasi_newton);
+  const LineSearchResult found = LineSearch(type, options, f, x, direction, cost, gradient,
+                                            first_step, x_new, gradient_new);
+  monitor.CountCostEvaluations(found.num_cost_evaluations);
+  monitor.CountGradientEvaluations(found.num_gradient_evaluations);
+  if (found.step == 0.0) {
+    if (found.num_non_finite > 0) {
+      monitor.Stop(StopReason::kNonFiniteCost,
+                   "Line search met only non-finite costs; returning the last good iterate.");
+    } else {
+      monitor.Stop(StopReason::kMinStep);
+    }
+  }
+  return found;
 }
 
 }  // namespace propsense::train::internal
