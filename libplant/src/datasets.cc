@@ -314,7 +314,7 @@ train::Table SeaTrials(const Ship& ship, const ShipConfig& config, const Dataset
     std::size_t index_in_line = 0;
     for (std::size_t h = 0; h < o.handles.size(); ++h) {
       const Setpoints setpoints = ship.combinator.FromHandle(o.mode, o.handles[h]);
-      const SteadyState calm = SteadyStateWithExternalForce(ship, config, setpoints, delta, 0.0);
+      const SteadyState calm = SteadyStateAtSetpoints(ship, config, setpoints, delta);
       const double calm_speed = calm.point.outputs.ship_speed_mps;
       for (int pass = 0; pass < 2; ++pass) {
         if (pass == 1 && !in_weather[h]) break;
@@ -322,7 +322,7 @@ train::Table SeaTrials(const Ship& ship, const ShipConfig& config, const Dataset
             pass == 0 ? 0.0 : -fractions[h] * ship.resistance->Resistance(calm_speed, delta);
         const SteadyState s =
             pass == 0 ? calm
-                      : SteadyStateWithExternalForce(ship, config, setpoints, delta, t_ext);
+                      : SteadyStateAtSetpoints(ship, config, setpoints, delta, t_ext);
         if (!s.within_envelope || !(s.point.outputs.ship_speed_mps > 0.0)) {
           ++skipped;
           continue;
@@ -621,46 +621,6 @@ bool DatasetOptions::IsValid(std::string* error) const {
               profile_error);
   }
   return c.ok();
-}
-
-SteadyState SteadyStateWithExternalForce(const Ship& ship, const ShipConfig& config,
-                                         const Setpoints& setpoints, double displacement_t,
-                                         double external_force_n) {
-  if (external_force_n == 0.0) {
-    return SteadyStateAtSetpoints(ship, config, setpoints, displacement_t);
-  }
-  SteadyState s;
-  s.setpoints = setpoints;
-  const PropulsionPlant& plant = ship.plant;
-  const PlantFaultValues no_faults;
-  const double pitch = plant.actuator().ClampPitch(setpoints.pitch_ratio);
-  s.setpoints.pitch_ratio = pitch;
-  // Seed eq. 15 at du/dt = 0: N (1 - t) T - R(u) + T_ext = 0; the net force falls with u.
-  auto net = [&](double u) {
-    return plant.Steady(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults)
-               .net_force_n +
-           external_force_n;
-  };
-  double lo = 0.0, hi = config.hull_table_max_speed_mps;
-  double u = 0.0;
-  if (net(lo) <= 0.0) {
-    u = 0.0;
-  } else if (net(hi) >= 0.0) {
-    u = hi;
-  } else {
-    for (int i = 0; i < 80; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (net(mid) > 0.0 ? lo : hi) = mid;
-    }
-    u = 0.5 * (lo + hi);
-  }
-  s.point = plant.Steady(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults);
-  s.point.net_force_n += external_force_n;
-  s.fuel_index = s.point.outputs.fuel_index;
-  s.within_envelope = s.point.engine_torque_nm <= s.point.outputs.torque_limit_nm * (1 + 1e-9) &&
-                      s.fuel_index <= config.governor.max_fuel_index &&
-                      s.fuel_index >= config.governor.min_fuel_index;
-  return s;
 }
 
 long DatasetReport::total_bytes() const {

@@ -117,7 +117,8 @@ bool SimulationOptions::IsValid(std::string* error) const {
 }
 
 SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
-                                   const Setpoints& setpoints, double displacement_t) {
+                                   const Setpoints& setpoints, double displacement_t,
+                                   double external_force_n) {
   SteadyState s;
   s.setpoints = setpoints;
   const PropulsionPlant& plant = ship.plant;
@@ -126,7 +127,8 @@ SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
   s.setpoints.pitch_ratio = pitch;
   auto net = [&](double u) {
     return plant.Steady(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults)
-        .net_force_n;
+               .net_force_n +
+           external_force_n;
   };
   double lo = 0.0, hi = config.hull_table_max_speed_mps;
   double u = 0.0;
@@ -142,6 +144,7 @@ SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
     u = 0.5 * (lo + hi);
   }
   s.point = plant.Steady(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults);
+  s.point.net_force_n += external_force_n;
   s.fuel_index = s.point.outputs.fuel_index;
   s.within_envelope = s.point.engine_torque_nm <= s.point.outputs.torque_limit_nm * (1 + 1e-9) &&
                       s.fuel_index <= config.governor.max_fuel_index &&

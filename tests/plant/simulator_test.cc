@@ -315,5 +315,20 @@ TEST(Simulator, LogHasUnitsInItsColumnNames) {
   EXPECT_GT(r.realtime_factor, 0.0);
 }
 
+TEST(Simulator, SteadyStateWithExternalForceBalancesThrustResistanceAndForce) {
+  const ShipConfig config = Ferry();
+  const std::unique_ptr<Ship> ship = BuildShip(config);
+  const Setpoints sp = ship->combinator.FromHandle(CombinatorMode::kEconomy, 0.6);
+  const SteadyState calm = SteadyStateAtSetpoints(*ship, config, sp, 20000.0, 0.0);
+    const double force = -0.1 * calm.point.outputs.hull_resistance_n;
+  const SteadyState windy = SteadyStateAtSetpoints(*ship, config, sp, 20000.0, force);
+  const PlantOutputs& o = windy.point.outputs;
+  EXPECT_LT(o.ship_speed_mps, calm.point.outputs.ship_speed_mps);
+  // Seed eq. 15 at steady state: N (1 - t) T - R + T_ext = 0.
+  EXPECT_NEAR((1.0 - o.thrust_deduction) * o.total_thrust_n - o.hull_resistance_n + force, 0.0,
+              1e-6 * o.hull_resistance_n);
+  EXPECT_GT(o.engine_torque_nm, calm.point.outputs.engine_torque_nm);
+}
+
 }  // namespace
 }  // namespace propsense::plant

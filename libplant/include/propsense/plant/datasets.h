@@ -155,13 +155,6 @@ struct DatasetReport {
 // if a file cannot be written.
 DatasetReport GenerateDatasets(const ShipConfig& ship, const DatasetOptions& options);
 
-// Steady state at set points with an external force T_ext [N] (positive ahead): shaft speed
-// and pitch at their set points, ship speed from N (1 - t) T - R + T_ext = 0 (bisection on
-// [0, hull_table_max_speed_mps]). T_ext = 0 gives SteadyStateAtSetpoints' point.
-SteadyState SteadyStateWithExternalForce(const Ship& ship, const ShipConfig& config,
-                                         const Setpoints& setpoints, double displacement_t,
-                                         double external_force_n);
-
 // ---- describe ----------------------------------------------------------------------------------
 
 // Unit of a column from its name's suffix (_mps m/s, _rps rev/s, _n N, _nm N m, _w W, _t t, _s s,

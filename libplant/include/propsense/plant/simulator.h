@@ -91,7 +91,10 @@ struct SteadyState {
 };
 SteadyState SteadyStateAtHandle(const Ship& ship, const ShipConfig& config, CombinatorMode mode,
                                 double handle, double displacement_t);
+// Shaft speed and pitch at their set points, ship speed from N (1 - t) T - R + T_ext = 0 (seed
+// eq. 15 at du/dt = 0; bisection on [0, hull_table_max_speed_mps]); T_ext [N] positive ahead.
 SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
-                                   const Setpoints& setpoints, double displacement_t);
+                                   const Setpoints& setpoints, double displacement_t,
+                                   double external_force_n = 0.0);
 
 }  // namespace propsense::plant
