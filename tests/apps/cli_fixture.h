@@ -14,14 +14,13 @@
 #include <sstream>
 #include <string>
 
+#include "apps/run_cli.h"
+
 namespace propsense_cli_test {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
+using Result = CliResult;
 
 class CliFixture : public ::testing::Test {
  protected:
@@ -53,17 +52,7 @@ class CliFixture : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
-  Result Run(const std::string& args) const {
-    const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
-    const std::string command =
-        std::string(PROPSENSE_CLI) + " " + args + " >" + out + " 2>" + err + " </dev/null";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(out);
-    r.err = Slurp(err);
-    return r;
-  }
+  Result Run(const std::string& args) const { return RunCli(args); }
   std::string TrainArgs(const std::string& inputs = "a_m,b_m", const std::string& outputs = "y_n",
                         const std::string& hidden = "8") const {
     return "train --data " + Path("data.csv") + " --inputs " + inputs + " --outputs " + outputs +

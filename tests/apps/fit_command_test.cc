@@ -15,25 +15,13 @@
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/csv.h"
 
+#include "apps/run_cli.h"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using propsense_cli_test::CliResult;
+using propsense_cli_test::RunCli;
 
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(PROPSENSE_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::filesystem::path MakeDataDir(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("propsense_fit_cmd_" + name);
@@ -64,11 +52,11 @@ std::filesystem::path MakeDataDir(const std::string& name) {
 TEST(FitCommand, FitsOpenWaterAndResistanceIntoOneModelFile) {
   const auto dir = MakeDataDir("all");
   const std::string out = (dir / "conventional.json").string();
-  const Result r = RunCli("fit all --data " + dir.string() + " --out " + out +
+  const CliResult r = RunCli("fit all --data " + dir.string() + " --out " + out +
                        " --diameter-m 5 --water-density-kgpm3 1025 --resistance-degree 1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("open_water.kt_surface"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("wrote " + out), std::string::npos);
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.all().find("open_water.kt_surface"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("wrote " + out), std::string::npos);
   const propsense::plant::ConventionalModel m = propsense::plant::LoadConventionalModel(out);
   ASSERT_TRUE(m.hull.has_value());
   EXPECT_NEAR(m.hull->nominal.coefficients[1], 7000.0, 1e-4);
@@ -84,8 +72,8 @@ TEST(FitCommand, UpdatingOneSectionKeepsTheOthersInTheFile) {
   const std::string out = (dir / "conventional.json").string();
   ASSERT_EQ(RunCli("fit open-water --data " + dir.string() + " --out " + out +
                 " --diameter-m 5 --water-density-kgpm3 1025").exit_code, 0);
-  const Result r = RunCli("fit resistance --data " + dir.string() + " --out " + out + " --loss huber");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CliResult r = RunCli("fit resistance --data " + dir.string() + " --out " + out + " --loss huber");
+  ASSERT_EQ(r.exit_code, 0) << r.all();
   const propsense::plant::ConventionalModel m = propsense::plant::LoadConventionalModel(out);
   EXPECT_TRUE(m.propeller.has_value());
   EXPECT_TRUE(m.hull.has_value());
@@ -93,10 +81,10 @@ TEST(FitCommand, UpdatingOneSectionKeepsTheOthersInTheFile) {
 
 TEST(FitCommand, MissingPropellerDiameterIsABadInputNamingIt) {
   const auto dir = MakeDataDir("nodiameter");
-  const Result r = RunCli("fit open-water --data " + dir.string() + " --out " +
+  const CliResult r = RunCli("fit open-water --data " + dir.string() + " --out " +
                        (dir / "m.json").string() + " --water-density-kgpm3 1025");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("diameter_m"), std::string::npos) << r.output;
+  EXPECT_NE(r.all().find("diameter_m"), std::string::npos) << r.all();
   EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
 }
 
@@ -104,10 +92,10 @@ TEST(FitCommand, MissingColumnIsABadInputNamingFileAndColumn) {
   const auto dir = MakeDataDir("badcolumn");
   propsense::WriteFileAtomically((dir / "towing_tank.csv").string(),
                                  "displacement_t,ship_speed_mps\n23500,5\n");
-  const Result r = RunCli("fit resistance --data " + dir.string() + " --out " + (dir / "m.json").string());
+  const CliResult r = RunCli("fit resistance --data " + dir.string() + " --out " + (dir / "m.json").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("hull_resistance_n"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("towing_tank.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.all().find("hull_resistance_n"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("towing_tank.csv"), std::string::npos) << r.all();
 }
 
 TEST(FitCommand, DynamicsFromASimulateLogOfTheFerryRecoversItsDieselGain) {
@@ -121,9 +109,9 @@ TEST(FitCommand, DynamicsFromASimulateLogOfTheFerryRecoversItsDieselGain) {
   "displacement_t": 23500.0, "external_force_n": {"initial": 0.0, "events": []},
   "faults": [], "seed": 4, "duration_s": 90.0, "step_s": 0.05, "log_period_s": 0.05})");
   std::filesystem::create_directories(dir / "manoeuvres");
-  const Result sim = RunCli("simulate --ship " + ship + " --scenario " + (dir / "scenario.json").string() +
+  const CliResult sim = RunCli("simulate --ship " + ship + " --scenario " + (dir / "scenario.json").string() +
                             " --out " + (dir / "manoeuvres" / "m1.csv").string());
-  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  ASSERT_EQ(sim.exit_code, 0) << sim.all();
   const std::string out = (dir / "conventional.json").string();
   ASSERT_EQ(RunCli("fit all --data " + dir.string() + " --ship " + ship + " --out " + out +
                    " --resistance-degree 1 --interpolation hold").exit_code, 0);
@@ -137,7 +125,7 @@ TEST(FitCommand, DynamicsFromASimulateLogOfTheFerryRecoversItsDieselGain) {
 }
 
 TEST(FitCommand, UnknownTargetIsRejected) {
-  const Result r = RunCli("fit everything --out /tmp/propsense_fit_cmd_unused.json");
+  const CliResult r = RunCli("fit everything --out /tmp/propsense_fit_cmd_unused.json");
   EXPECT_EQ(r.exit_code, 2);
 }
 

@@ -10,24 +10,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/run_cli.h"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-};
+using propsense_cli_test::CliResult;
+using propsense_cli_test::RunCli;
 
-Result RunCli(const std::string& args) {
-  const std::string command = std::string(PROPSENSE_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.out += buffer.data();
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string Source(const std::string& relative) {
   return std::string(PROPSENSE_SOURCE_DIR) + "/" + relative;
@@ -50,10 +39,10 @@ const std::string kScenario = "--scenario " + Source("datasets/scenarios/fault_p
 TEST(SimulateCommand, WritesALogAndPrintsASummary) {
   const std::string log = TempPath("log.csv");
   std::filesystem::remove(log);
-  const Result r = RunCli("simulate " + kShip + " " + kScenario + " --out " + log);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("realtime factor"), std::string::npos);
-  EXPECT_NE(r.out.find("pitch_sensor_offset"), std::string::npos);
+  const CliResult r = RunCli("simulate " + kShip + " " + kScenario + " --out " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.all().find("realtime factor"), std::string::npos);
+  EXPECT_NE(r.all().find("pitch_sensor_offset"), std::string::npos);
   const std::string csv = Slurp(log);
   EXPECT_NE(csv.find("time_s,handle,"), std::string::npos);
   EXPECT_NE(csv.find("meas_brake_power_w"), std::string::npos);
@@ -69,8 +58,8 @@ TEST(SimulateCommand, SameSeedGivesByteIdenticalCsv) {
 }
 
 TEST(SimulateCommand, JsonSummaryIsOneObject) {
-  const Result r = RunCli("simulate " + kShip + " " + kScenario + " --json");
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const CliResult r = RunCli("simulate " + kShip + " " + kScenario + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.all();
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["scenario"], "fault_pitch_sensor_offset");
   EXPECT_GT(j["realtime_factor"].get<double>(), 0.0);
@@ -83,9 +72,9 @@ TEST(SimulateCommand, BadShipFileExitsWithTwoNamingTheKey) {
   ship["engine"].erase("rated_speed_rpm");
   const std::string path = TempPath("ferry.json");
   std::ofstream(path) << ship.dump();
-  const Result r = RunCli("simulate --ship " + path + " " + kScenario);
+  const CliResult r = RunCli("simulate --ship " + path + " " + kScenario);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("ferry.json: engine.rated_speed_rpm: missing"), std::string::npos) << r.out;
+  EXPECT_NE(r.all().find("ferry.json: engine.rated_speed_rpm: missing"), std::string::npos) << r.all();
 }
 
 TEST(SimulateCommand, BadScenarioFileExitsWithTwoNamingTheKey) {
@@ -94,9 +83,9 @@ TEST(SimulateCommand, BadScenarioFileExitsWithTwoNamingTheKey) {
   s["faults"][0]["shape"] = "square";
   const std::string path = TempPath("scenario.json");
   std::ofstream(path) << s.dump();
-  const Result r = RunCli("simulate " + kShip + " --scenario " + path);
+  const CliResult r = RunCli("simulate " + kShip + " --scenario " + path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.out.find("scenario.json: faults[0].shape"), std::string::npos) << r.out;
+  EXPECT_NE(r.all().find("scenario.json: faults[0].shape"), std::string::npos) << r.all();
 }
 
 }  // namespace
