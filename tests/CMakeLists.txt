@@ -17,7 +17,11 @@ endfunction()
 
 propsense_add_test_dir(train_tests train propsense::train nlohmann_json::nlohmann_json)
 # Built against the EIGEN_RUNTIME_NO_MALLOC variant of libtrain (allocation-free hot paths).
-propsense_add_test_dir(train_nomalloc_tests train_nomalloc propsense_train_nomalloc)
+# Not in sanitizer builds: the test interposes glibc's malloc to count allocations, which
+# cannot coexist with AddressSanitizer's allocator; the Release run proves it.
+if(NOT PROPSENSE_SANITIZE)
+  propsense_add_test_dir(train_nomalloc_tests train_nomalloc propsense_train_nomalloc)
+endif()
 propsense_add_test_dir(plant_tests plant propsense::plant nlohmann_json::nlohmann_json)
 propsense_add_test_dir(apps_tests apps propsense::plant nlohmann_json::nlohmann_json)
 if(TARGET apps_tests)
