@@ -11,16 +11,19 @@
 #include "test_fixtures.h"
 
 // Counts heap allocations in this test binary (plant_tests), to show the hot path has none.
+// The replacements are kept out of line: inlined into gtest's `new TestClass` GCC pairs the
+// malloc/free inside them with new/delete and warns (-Wmismatched-new-delete) at -O2.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
-void* operator new(std::size_t size) {
+[[gnu::noinline]] void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace propsense::plant {
 namespace {
