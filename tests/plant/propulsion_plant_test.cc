@@ -13,6 +13,10 @@
 // Counts heap allocations in this test binary (plant_tests), to show the hot path has none.
 // The replacements are kept out of line: inlined into gtest's `new TestClass` GCC pairs the
 // malloc/free inside them with new/delete and warns (-Wmismatched-new-delete) at -O2.
+// Not under AddressSanitizer: its allocator owns every new/delete variant, and a partial
+// replacement mixes the two allocators (alloc-dealloc-mismatch); the Release run proves it.
+#if !defined(__SANITIZE_ADDRESS__)
+#define PROPSENSE_COUNT_ALLOCATIONS 1
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<long> g_allocations{0};
@@ -24,6 +28,7 @@ std::atomic<long> g_allocations{0};
 }
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif  // !__SANITIZE_ADDRESS__
 
 namespace propsense::plant {
 namespace {
@@ -139,6 +144,9 @@ TEST(PropulsionPlant, OutputsAreConsistent) {
 }
 
 TEST(PropulsionPlant, RightHandSideAndRk4StepAllocateNothing) {
+#if !defined(PROPSENSE_COUNT_ALLOCATIONS)
+  GTEST_SKIP() << "allocation counting is not available under AddressSanitizer";
+#else
   // The ferry as the simulator builds it: B-series propeller, per-run hull table.
   const ShipConfig c =
       LoadShipConfig(std::string(PROPSENSE_SOURCE_DIR) + "/datasets/ships/ferry.json");
@@ -169,6 +177,7 @@ TEST(PropulsionPlant, RightHandSideAndRk4StepAllocateNothing) {
   auto text = std::make_unique<std::string>(200, 'x');
   EXPECT_GT(g_allocations.load(), probe);
   EXPECT_EQ(text->size(), 200u);
+#endif
 }
 
 }  // namespace
