@@ -14,6 +14,7 @@
 #include "fit_engine.h"
 #include "propsense/plant/units.h"
 #include "propsense/train/error.h"
+#include "internal/param_check.h"
 
 namespace propsense::plant {
 
@@ -22,10 +23,7 @@ using internal::FormatNumber;
 
 constexpr double kSameValueTolerance = 1e-9;
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
+using internal::Fail;
 
 }  // namespace
 

@@ -13,23 +13,15 @@
 // H 1984 = Holtrop, Int. Shipbuilding Progress 31 (1984); FreeShip = markmal/freeship-plus-in-
 // lazarus, CalculateResistanceFungLeib (1984 form factor, w, t, eta_R, roughness term). All
 // formulas as collected and numerically checked in domain.md section 3.
+#include "internal/param_check.h"
 
 namespace propsense::plant {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
-bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
+using internal::Fail;
+using internal::NonNegative;
+using internal::Num;
+using internal::Positive;
 
 // Everything of the method that does not depend on speed.
 struct HullCoefficients {

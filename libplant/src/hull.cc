@@ -6,23 +6,15 @@
 #include <utility>
 
 #include "propsense/train/error.h"
+#include "internal/param_check.h"
 
 namespace propsense::plant {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
-bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
+using internal::Fail;
+using internal::NonNegative;
+using internal::Num;
+using internal::Positive;
 
 // Mass displacement [t] of a box-shaped form factor C_B: rho L B T C_B / 1000.
 double BlockDisplacement(const HullParticulars& hull, double draught_m, double block_coefficient) {

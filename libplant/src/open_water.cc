@@ -11,22 +11,14 @@
 
 #include "propsense/plant/units.h"
 #include "propsense/train/error.h"
+#include "internal/param_check.h"
 
 namespace propsense::plant {
 namespace {
 
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
-}
-
-std::string Num(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
+using internal::Fail;
+using internal::Num;
+using internal::Positive;
 
 double SumTerms(const std::vector<BSeriesTerm>& terms, double j, double p, double area, int z) {
   // K = sum C J^s (P/D)^t (A_E/A_0)^u Z^v  (Oosterveld & van Oossanen 1975)

@@ -2,9 +2,24 @@
 // Small helper for the IsValid methods of the parameter structs: each check names the field
 // and the violated bound, and the first failure is kept.
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace propsense::plant::internal {
+
+// Sets *error (when given) and returns false: `return Fail(error, "field: must be > 0");`.
+inline bool Fail(std::string* error, const std::string& message) {
+  if (error != nullptr) *error = message;
+  return false;
+}
+// A number as it appears in messages (default stream formatting).
+inline std::string Num(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+inline bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
+inline bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
 
 class ParamCheck {
  public:
