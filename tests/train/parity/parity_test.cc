@@ -1,0 +1,355 @@
+// MATLAB parity, epoch by epoch (issue 13 part 2): every trainer's first epochs on a small
+// tansig/purelin network from fixed weights, against the plain reference of the published
+// algorithms in matlab_reference.h (not libtrain's code). Performance to 1e-10 relative, weights
+// to 1e-9 relative to their size. A test whose trainer departs from the MATLAB release it claims
+// (R2012b and later, minimizer.h's defaults) starts with GTEST_SKIP naming the departure, so the
+// suite stays green until the trainer is fixed; the reference stays the truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "propsense/train/minimizer.h"
+#include "propsense/train/network.h"
+#include "propsense/train/network_objective.h"
+#include "train/parity/matlab_reference.h"
+
+namespace propsense::train {
+namespace {
+
+using parity::Trajectory;
+
+constexpr int kEpochs = 10;
+constexpr double kPerfTolerance = 1e-10;    // relative
+constexpr double kWeightTolerance = 1e-9;  // relative to max(1, |x|_inf)
+
+// 1-2-1 tansig/purelin (7 weights, so the every-N-epochs restarts fall inside 10 epochs), eight
+// samples of a smooth curve on [-1, 1] (the mapminmax range).
+struct Fixture {
+  parity::TinyProblem reference;
+  NetworkSpec spec;
+  Vector x0;
+  Fixture(int inputs, int hidden) {
+    reference.inputs = inputs;
+    reference.hidden = hidden;
+    reference.outputs = 1;
+    const int samples = 8;
+    reference.p.resize(inputs, samples);
+    reference.t.resize(1, samples);
+    for (int q = 0; q < samples; ++q) {
+      const double u = -1.0 + 2.0 * q / (samples - 1);
+      for (int j = 0; j < inputs; ++j) reference.p(j, q) = j == 0 ? u : std::cos(2.0 * u + j);
+      reference.t(0, q) = 0.8 * std::sin(3.0 * u) + 0.1 * u * u;
+    }
+    spec.num_inputs = inputs;
+    spec.hidden_sizes = {hidden};
+    spec.num_outputs = 1;
+    x0.resize(reference.num_parameters());
+    // Fixed, unremarkable starting weights (no symmetry between the hidden neurons).
+    for (Eigen::Index i = 0; i < x0.size(); ++i) x0[i] = 0.9 * std::sin(1.7 * static_cast<double>(i) + 0.3);
+  }
+};
+
+Fixture Small() { return Fixture(1, 2); }
+
+MinimizerOptions Options(Algorithm algorithm) {
+  MinimizerOptions options;
+  options.algorithm = algorithm;
+  options.stopping.min_gradient = 0.0;
+  options.stopping.max_fail = 0;
+  return options;
+}
+
+std::string Describe(const Vector& x) {
+  std::ostringstream out;
+  out.precision(17);
+  for (Eigen::Index i = 0; i < x.size(); ++i) out << (i ? " " : "") << x[i];
+  return out.str();
+}
+
+// Runs libtrain for 1..epochs epochs from the fixture's weights and compares the performance of
+// every epoch (from the record) and the weights after each epoch count with the reference.
+void ExpectParity(const Fixture& fixture, const MinimizerOptions& options, const Trajectory& ref,
+                  int epochs = kEpochs) {
+  ASSERT_GE(static_cast<int>(ref.perf.size()), epochs + 1);
+  NetworkObjective objective(fixture.spec, fixture.reference.p, fixture.reference.t);
+  {
+    Vector x = fixture.x0;
+    MinimizerOptions run = options;
+    run.stopping.max_epochs = epochs;
+    const TrainingSummary summary = Minimize(objective, run, &x);
+    ASSERT_TRUE(summary.usable()) << summary.message;
+    ASSERT_EQ(summary.epochs, epochs) << summary.message;
+    ASSERT_EQ(static_cast<int>(summary.record.size()), epochs + 1);
+    for (int k = 0; k <= epochs; ++k) {
+      const double want = ref.perf[static_cast<std::size_t>(k)];
+      EXPECT_NEAR(summary.record[static_cast<std::size_t>(k)].cost, want,
+                  kPerfTolerance * std::abs(want))
+          << "performance at epoch " << k;
+    }
+  }
+  for (int k = 1; k <= epochs; ++k) {
+    Vector x = fixture.x0;
+    MinimizerOptions run = options;
+    run.stopping.max_epochs = k;
+    Minimize(objective, run, &x);
+    const Vector& want = ref.x[static_cast<std::size_t>(k)];
+    const double scale = std::max(1.0, want.lpNorm<Eigen::Infinity>());
+    EXPECT_LE((x - want).lpNorm<Eigen::Infinity>(), kWeightTolerance * scale)
+        << "weights after " << k << " epochs\n  libtrain  " << Describe(x) << "\n  reference "
+        << Describe(want);
+  }
+}
+
+// The reference itself: its gradient and Jacobian agree with central differences, and its
+// performance with libtrain's objective (so a trajectory mismatch is the trainer's, not the
+// network's).
+TEST(MatlabParityReference, GradientJacobianAndPerformanceAreConsistent) {
+  for (const Fixture& fixture : {Fixture(1, 2), Fixture(2, 3)}) {
+    const auto& f = fixture.reference;
+    const Vector& x = fixture.x0;
+    const Vector g = f.Gradient(x);
+    Vector r;
+    Matrix jac;
+    f.Jacobian(x, &r, &jac);
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      const double h = 1e-6;
+      Vector xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      EXPECT_NEAR(g[i], (f.Perf(xp) - f.Perf(xm)) / (2 * h), 1e-8);
+      Vector rp, rm;
+      f.Jacobian(xp, &rp, nullptr);
+      f.Jacobian(xm, &rm, nullptr);
+      EXPECT_LE((jac.col(i) - (rp - rm) / (2 * h)).lpNorm<Eigen::Infinity>(), 1e-8);
+    }
+    NetworkObjective objective(fixture.spec, f.p, f.t);
+    double cost = 0;
+    Vector gradient;
+    ASSERT_TRUE(objective.Evaluate(x, &cost, &gradient));
+    EXPECT_NEAR(cost, f.Perf(x), 1e-15 * f.Perf(x));
+    EXPECT_LE((gradient - g).lpNorm<Eigen::Infinity>(), 1e-14);
+  }
+}
+
+// --- gradient descent family ------------------------------------------------------------------
+
+TEST(MatlabParity, TraingdFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kGradientDescent),
+               parity::TrainGd(fixture.reference, fixture.x0, kEpochs));
+}
+
+TEST(MatlabParity, TraingdmFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kGradientDescentMomentum),
+               parity::TrainGdm(fixture.reference, fixture.x0, kEpochs));
+}
+
+TEST(MatlabParity, TraingdaFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kGradientDescentAdaptive),
+               parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, false));
+}
+
+// A learning rate large enough that some epochs are rejected (perf2 / perf > max_perf_inc).
+TEST(MatlabParity, TraingdaWithRejectedEpochs) {
+  const Fixture fixture = Small();
+  parity::GdParams params;
+  params.lr = 2.0;
+  std::vector<double> lrs;
+  const Trajectory ref =
+      parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, false, params, &lrs);
+  bool rejected = false;
+  for (std::size_t k = 1; k < lrs.size(); ++k) rejected |= lrs[k] < lrs[k - 1];
+  ASSERT_TRUE(rejected) << "the case must exercise a rejected epoch";
+  MinimizerOptions options = Options(Algorithm::kGradientDescentAdaptive);
+  options.gradient_descent.learning_rate = params.lr;
+  ExpectParity(fixture, options, ref);
+}
+
+TEST(MatlabParity, TraingdxFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kGradientDescentAdaptiveMomentum),
+               parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, true));
+}
+
+TEST(MatlabParity, TraingdxWithRejectedEpochs) {
+  const Fixture fixture = Small();
+  parity::GdParams params;
+  params.lr = 2.0;
+  std::vector<double> lrs;
+  const Trajectory ref =
+      parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, true, params, &lrs);
+  bool rejected = false;
+  for (std::size_t k = 1; k < lrs.size(); ++k) rejected |= lrs[k] < lrs[k - 1];
+  ASSERT_TRUE(rejected) << "the case must exercise a rejected epoch";
+  MinimizerOptions options = Options(Algorithm::kGradientDescentAdaptiveMomentum);
+  options.gradient_descent.learning_rate = params.lr;
+  ExpectParity(fixture, options, ref);
+}
+
+// --- trainrp ------------------------------------------------------------------------------------
+
+TEST(MatlabParity, TrainrpFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kRprop),
+               parity::TrainRp(fixture.reference, fixture.x0, kEpochs));
+}
+
+// --- trainscg -----------------------------------------------------------------------------------
+
+TEST(MatlabParity, TrainscgFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kScaledConjugateGradient),
+               parity::TrainScg(fixture.reference, fixture.x0, kEpochs));
+}
+
+// --- conjugate gradient with srchcha (the CG default) -------------------------------------------
+
+TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kConjugateGradientFletcherReeves),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kFletcherReeves, parity::Search::kCha));
+}
+
+TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kConjugateGradientPolakRibiere),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPolakRibiere, parity::Search::kCha));
+}
+
+TEST(MatlabParity, TraincgbSrchchaFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kConjugateGradientPowellBeale),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPowellBeale, parity::Search::kCha));
+}
+
+// --- the other line searches, under traincgp (direction logic checked above) --------------------
+
+MinimizerOptions CgpWith(LineSearchType type) {
+  MinimizerOptions options = Options(Algorithm::kConjugateGradientPolakRibiere);
+  options.line_search = type;
+  return options;
+}
+
+TEST(MatlabParity, SrchgolUnderTraincgp) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, CgpWith(LineSearchType::kGoldenSection),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPolakRibiere, parity::Search::kGol));
+}
+
+TEST(MatlabParity, SrchbreUnderTraincgp) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, CgpWith(LineSearchType::kBrent),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPolakRibiere, parity::Search::kBre));
+}
+
+TEST(MatlabParity, SrchbacUnderTraincgp) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, CgpWith(LineSearchType::kBacktracking),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPolakRibiere, parity::Search::kBac));
+}
+
+// --- quasi-Newton with srchbac (their default) ----------------------------------------------------
+
+TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kBfgs),
+               parity::TrainBfg(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
+}
+
+TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kOneStepSecant),
+               parity::TrainOss(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
+}
+
+// --- Levenberg-Marquardt and Bayesian regularisation ---------------------------------------------
+
+TEST(MatlabParity, TrainlmR2012bFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kLevenbergMarquardt),
+               parity::TrainLm(fixture.reference, fixture.x0, kEpochs, true));
+}
+
+TEST(MatlabParity, TrainlmR2008StepFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kLevenbergMarquardt),
+               parity::TrainLm(fixture.reference, fixture.x0, kEpochs, false));
+}
+
+TEST(MatlabParity, TrainbrFirstEpochs) {
+  const Fixture fixture = Small();
+  ExpectParity(fixture, Options(Algorithm::kBayesianRegularization),
+               parity::TrainBr(fixture.reference, fixture.x0, kEpochs));
+}
+
+// --- a second shape, for the trainers whose restart period (N = 13) then lies beyond 10 epochs --
+
+TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
+  const Fixture fixture(2, 3);
+  ExpectParity(fixture, Options(Algorithm::kScaledConjugateGradient),
+               parity::TrainScg(fixture.reference, fixture.x0, kEpochs));
+  ExpectParity(fixture, Options(Algorithm::kConjugateGradientPolakRibiere),
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kPolakRibiere, parity::Search::kCha));
+}
+
+// --- initnw ---------------------------------------------------------------------------------------
+
+// MATLAB initnw/calcnw on a tansig layer of S neurons fed by R inputs in [-1, 1] (mapminmax):
+// rows of magnitude 0.7 S^(1/R) (Nguyen & Widrow 1990), biases wMag linspace(-1, 1, S) sign(w_i1),
+// both then scaled to tansig's active region [-2, 2] (x 2, offset 0). A purelin layer has no
+// finite active region and gets rands: weights and biases uniform in [-1, 1].
+TEST(MatlabParity, InitnwHiddenLayerFollowsCalcnw) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {5};
+  spec.num_outputs = 1;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    InitializationOptions init;
+    init.seed = seed;
+    Network net(spec);
+    net.Initialize(init);
+    const Matrix w = net.weights(0);
+    const Vector b = net.bias(0);
+    const double s = 5, r = 2;
+    const double magnitude = 2.0 * 0.7 * std::pow(s, 1.0 / r);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_NEAR(w.row(i).norm(), magnitude, 1e-12) << "seed " << seed << " neuron " << i;
+      const double spread = -1.0 + 2.0 * i / (s - 1);
+      const double sign = w(i, 0) > 0 ? 1.0 : (w(i, 0) < 0 ? -1.0 : 0.0);
+      EXPECT_NEAR(b[i], magnitude * spread * sign, 1e-12) << "seed " << seed << " neuron " << i;
+    }
+  }
+}
+
+TEST(MatlabParity, InitnwPurelinOutputLayerUsesRands) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {30};
+  spec.num_outputs = 3;
+  double largest = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    InitializationOptions init;
+    init.seed = seed;
+    Network net(spec);
+    net.Initialize(init);
+    largest = std::max({largest, net.weights(1).lpNorm<Eigen::Infinity>(),
+                        net.bias(1).lpNorm<Eigen::Infinity>()});
+  }
+  // 20 x 93 uniform draws on [-1, 1]: the largest is above 0.9 with probability 1 - 0.95^1860.
+  EXPECT_LE(largest, 1.0);
+  EXPECT_GT(largest, 0.9);
+}
+
+}  // namespace
+}  // namespace propsense::train
