@@ -252,14 +252,14 @@ struct LineParams {  // training-reference §2b
   double scale_tol = 20, alpha = 0.001, beta = 0.1, delta = 0.01, gama = 0.1, low_lim = 0.1,
          up_lim = 0.5, maxstep = 100, minstep = 1.0e-6, bmax = 26;
 };
-enum class Search { kCha, kCha2008, kBac, kGol, kBre };
+enum class Search { kCha, kCha2002, kBac, kGol, kBre };
 
 // srchcha (Charalambous 1992, IEE Proc. G 139(3)): first trial b = max(delta, |2 ch_perf /
 // dperf|); while the slope at b is negative the step is scaled by 3 (up when perf fell, down
 // when it rose; R2012b: only while delta > minstep); else a cubic interpolation kept in
 // [gama, 1 - gama] of the interval. Carries delta = max(a, param delta) and tol = delta /
-// scale_tol (R2012b: always; 2008: only when smaller). R2012b also stops after 100 section
-// steps or when perf(a) == perf(b).
+// scale_tol (R2012b: always; NNT 4, 2002: only when smaller). R2012b also stops after 100
+// section steps or when perf(a) == perf(b); NNT 4 takes -2 ch_perf / dperf without abs().
 inline double SrchCha(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
                       double dperf, double* delta, double* tol, double ch_perf,
                       const LineParams& q, bool r2012b) {
@@ -322,16 +322,27 @@ inline double SrchCha(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
   return amin;
 }
 
-// srchgol (golden section, Scales 1985 p. 33): interval location by doubling from delta up to
-// bmax, then golden-section reduction (tau = 0.618) until the interval is below tol or the
-// sufficient-decrease condition holds.
-inline double SrchGol(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
-                      double dperf, double* delta, double* tol, const LineParams& q) {
+// srchgol (golden section, Scales 1985 p. 33), R2012b form: first trial b = max(delta,
+// |2 ch_perf / dperf|); a probe at -tol d moves the origin there (and b to 2 delta) when it is
+// lower; interval location by doubling up to bmax; golden-section reduction (tau = 0.618) while
+// the interval exceeds tol and sufficient decrease is not met. As in MATLAB, the step returned is
+// relative to the (possibly moved) origin while the trainer applies it from the original one.
+inline double SrchGol(const TinyProblem& f, const Vec& x_in, const Vec& d, Vec* g, double* perf,
+                      double dperf, double* delta, double* tol, double ch_perf,
+                      const LineParams& q) {
   const double tau1 = 1.0 - 0.618, scale = 2.0;
+  Vec x = x_in;
   const auto pf = [&](double s) { return f.Perf(x + s * d); };
+  *delta = std::max(*delta, std::abs(-2.0 * ch_perf / dperf));
   double a = 0, a_old = 0, b = *delta, perfa = *perf, perfa_old = perfa;
+  const double perf_back = f.Perf(x - *tol * d);
+  if (perf_back < perfa) {
+    perfa = perf_back;
+    x = x - *tol * d;
+    b = *delta * 2;
+  }
   double perfb = pf(b);
-  while (perfa > perfb && b < q.bmax) {
+  while (!(perfa <= perfb || b >= q.bmax)) {
     a_old = a; perfa_old = perfa; perfa = perfb; a = b; b = scale * b; perfb = pf(b);
   }
   double c, perfc;
@@ -348,73 +359,117 @@ inline double SrchGol(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
   while (b - a > *tol && minperf >= *perf + q.alpha * amin * dperf) {
     if ((perfc < perfd && perfb >= std::min({perfa, perfc, perfd})) ||
         perfa < std::min({perfb, perfc, perfd})) {
-      b = dd; dd = c; perfb = perfd; c = a + tau1 * (b - a); perfd = perfc; perfc = pf(c);
+      b = dd; dd = c; perfb = perfd; c = a + tau1 * (b - a);
+      if (c == a) b = c = dd = a;  // round-off guard
+      perfd = perfc; perfc = pf(c);
       if (perfc < minperf) { minperf = perfc; amin = c; }
     } else {
-      a = c; c = dd; perfa = perfc; dd = b - tau1 * (b - a); perfc = perfd; perfd = pf(dd);
+      a = c; c = dd; perfa = perfc; dd = b - tau1 * (b - a);
+      if (dd == b) b = c = dd = a;  // round-off guard
+      perfc = perfd; perfd = pf(dd);
       if (perfd < minperf) { minperf = perfd; amin = dd; }
     }
   }
   *perf = f.Perf(x + amin * d);
   *g = f.Gradient(x + amin * d);
   *delta = std::max(amin, q.delta);
-  if (*tol > *delta / q.scale_tol) *tol = *delta / q.scale_tol;
+  *tol = *delta / q.scale_tol;
   return amin;
 }
 
-// srchbre (Brent: golden section + quadratic interpolation, Scales 1985 p. 46): the same
-// interval location as srchgol, then Brent's reduction.
+// srchbre (Brent: golden section + quadratic interpolation, Scales 1985 p. 46), R2012b form:
+// first trial b = max(delta, |2 ch_perf / dperf|), interval location by doubling up to bmax, an
+// interior point found by golden sections of [a, b] while it is not below perf(b), then Brent's
+// reduction keeping perf(a) at or above the new points (else b moves in and a new golden point
+// is taken); stops on a zero quadratic denominator.
 inline double SrchBre(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
-                      double dperf, double* delta, double* tol, const LineParams& q) {
+                      double dperf, double* delta, double* tol, double ch_perf,
+                      const LineParams& q) {
   const double tau1 = 1.0 - 0.618, scale = 2.0;
   const auto pf = [&](double s) { return f.Perf(x + s * d); };
+  *delta = std::max(*delta, std::abs(-2.0 * ch_perf / dperf));
   double a = 0, a_old = 0, b = *delta, perfa = *perf, perfa_old = perfa;
   double perfb = pf(b);
   while (perfa > perfb && b < q.bmax) {
     a_old = a; perfa_old = perfa; perfa = perfb; a = b; b = scale * b; perfb = pf(b);
   }
-  double v, w, xx, perfv, perfw, perfx;
-  if (a == a_old) {
-    v = a + tau1 * (b - a);
-    perfv = pf(v);
-  } else {
-    v = a; perfv = perfa; a = a_old; perfa = perfa_old;
-  }
-  w = xx = v;
-  perfw = perfx = perfv;
-  double max_int = w, min_int = w;
-  while (b - a > *tol && perfx >= *perf + q.alpha * xx * dperf) {
-    double u = 0;
-    bool gold = true;
-    if (w != xx && w != v && xx != v && (max_int - min_int) > 0.02 * (b - a)) {
-      double z[3] = {v, w, xx}, pp[3] = {perfv, perfw, perfx};
-      // sort by abscissa, carrying the values
-      for (int i = 0; i < 3; ++i)
-        for (int j = i + 1; j < 3; ++j)
-          if (z[j] < z[i]) { std::swap(z[i], z[j]); std::swap(pp[i], pp[j]); }
-      const double num = (z[2] * z[2] - z[1] * z[1]) * pp[0] + (z[1] * z[1] - z[0] * z[0]) * pp[2] +
-                         (z[0] * z[0] - z[2] * z[2]) * pp[1];
-      const double den = (z[2] - z[1]) * pp[0] + (z[1] - z[0]) * pp[2] + (z[0] - z[2]) * pp[1];
-      const double star = 0.5 * num / den;
-      if (star < b && a < star) { u = star; gold = false; }
-    }
-    if (gold) u = xx >= (a + b) / 2 ? xx - tau1 * (xx - a) : xx + tau1 * (b - xx);
-    const double perfu = pf(u);
-    if (perfu <= perfx) {
-      if (u < xx) { b = xx; perfb = perfx; } else { a = xx; perfa = perfx; }
-      v = w; perfv = perfw; w = xx; perfw = perfx; xx = u; perfx = perfu;
-    } else {
-      if (u < xx) { a = u; perfa = perfu; } else { b = u; perfb = perfu; }
-      if (perfu <= perfw || w == xx) {
-        v = w; perfv = perfw; w = u; perfw = perfu;
-      } else if (perfu <= perfv || v == xx || v == w) {
-        v = u; perfv = perfu;
+  double v = a, w = a, xx = a, perfv = perfa, perfw = perfa, perfx = perfa;
+  if (!std::isnan(perfb)) {
+    if (a == a_old) {
+      perfv = perfb;
+      v = b;
+      while (perfv >= perfb && v == b && (b - a) > *tol) {
+        v = a + tau1 * (b - a);
+        w = xx = v;
+        perfv = pf(v);
+        perfw = perfx = perfv;
+        if (perfv >= perfb && perfa <= perfv) {
+          b = v;
+          perfb = perfv;
+        }
       }
+    } else {
+      v = w = xx = a;
+      perfv = perfw = perfx = perfa;
+      a = a_old;
+      perfa = perfa_old;
     }
-    min_int = std::min({w, xx, v});
-    max_int = std::max({w, xx, v});
+    double max_int = w, min_int = w;
+    const auto golden_interior = [&] {
+      v = a + tau1 * (b - a);
+      w = xx = v;
+      perfv = pf(v);
+      perfw = perfx = perfv;
+    };
+    while (b - a > *tol && perfx >= *perf + q.alpha * xx * dperf) {
+      double u = 0;
+      bool gold = true;
+      if (w != xx && w != v && xx != v && (max_int - min_int) > 0.02 * (b - a)) {
+        double z[3] = {v, w, xx}, pp[3] = {perfv, perfw, perfx};
+        for (int i = 0; i < 3; ++i)  // stable sort by abscissa, carrying the values
+          for (int j = 2; j > i; --j)
+            if (z[j] < z[j - 1]) { std::swap(z[j], z[j - 1]); std::swap(pp[j], pp[j - 1]); }
+        const double num = (z[2] * z[2] - z[1] * z[1]) * pp[0] +
+                           (z[1] * z[1] - z[0] * z[0]) * pp[2] + (z[0] * z[0] - z[2] * z[2]) * pp[1];
+        const double den = (z[2] - z[1]) * pp[0] + (z[1] - z[0]) * pp[2] + (z[0] - z[2]) * pp[1];
+        if (den == 0) break;
+        const double star = 0.5 * num / den;
+        if (star < b && a < star) { u = star; gold = false; }
+      }
+      if (gold) u = xx >= (a + b) / 2 ? xx - tau1 * (xx - a) : xx + tau1 * (b - xx);
+      const double perfu = pf(u);
+      if (perfu <= perfx) {
+        if (u < xx) {
+          b = xx; perfb = perfx;
+        } else if (perfa >= perfu) {
+          a = xx; perfa = perfx;
+        } else {
+          b = xx; perfb = perfx;
+          golden_interior();
+        }
+        v = w; perfv = perfw; w = xx; perfw = perfx; xx = u; perfx = perfu;
+      } else {
+        if (u < xx) {
+          if (perfa >= perfu) {
+            a = u; perfa = perfu;
+          } else {
+            b = u; perfb = perfu;
+            golden_interior();
+          }
+        } else {
+          b = u; perfb = perfu;
+        }
+        if (perfu <= perfw || w == xx) {
+          v = w; perfv = perfw; w = u; perfw = perfu;
+        } else if (perfu <= perfv || v == xx || v == w) {
+          v = u; perfv = perfu;
+        }
+      }
+      min_int = std::min({w, xx, v});
+      max_int = std::max({w, xx, v});
+    }
   }
-  // The lowest of the five points (the first one on ties, in the order a b v w x).
+  // The lowest of the five points, the first on ties in the order a b v w x (stable sort).
   const double pts[5] = {a, b, v, w, xx}, vals[5] = {perfa, perfb, perfv, perfw, perfx};
   int best = 0;
   for (int i = 1; i < 5; ++i)
@@ -423,7 +478,7 @@ inline double SrchBre(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
   *perf = f.Perf(x + amin * d);
   *g = f.Gradient(x + amin * d);
   *delta = std::max(amin, q.delta);
-  if (*tol > *delta / q.scale_tol) *tol = *delta / q.scale_tol;
+  *tol = *delta / q.scale_tol;
   return amin;
 }
 
@@ -553,10 +608,10 @@ inline double RunSearch(Search s, const TinyProblem& f, const Vec& x, const Vec&
                         const LineParams& q) {
   switch (s) {
     case Search::kCha: return SrchCha(f, x, d, g, perf, dperf, delta, tol, ch_perf, q, true);
-    case Search::kCha2008: return SrchCha(f, x, d, g, perf, dperf, delta, tol, ch_perf, q, false);
+    case Search::kCha2002: return SrchCha(f, x, d, g, perf, dperf, delta, tol, ch_perf, q, false);
     case Search::kBac: return SrchBac(f, x, d, g, perf, dperf, delta, tol, ch_perf, q);
-    case Search::kGol: return SrchGol(f, x, d, g, perf, dperf, delta, tol, q);
-    case Search::kBre: return SrchBre(f, x, d, g, perf, dperf, delta, tol, q);
+    case Search::kGol: return SrchGol(f, x, d, g, perf, dperf, delta, tol, ch_perf, q);
+    case Search::kBre: return SrchBre(f, x, d, g, perf, dperf, delta, tol, ch_perf, q);
   }
   return 0.0;
 }
@@ -745,6 +800,38 @@ inline Trajectory TrainLm(const TinyProblem& f, Vec x, int epochs, bool mean_nor
     tr.Add(x, perf);
   }
   return tr;
+}
+
+// trainlm's epoch count when mu passes mu_max (R2012b): each epoch starts with the stop test
+// mu >= mu_max; inside the epoch mu is raised until the cost falls or mu > mu_max, and an epoch
+// left by mu > mu_max still counts (its weights unchanged), the stop coming at the next test.
+// Returns the number of epochs MATLAB reports.
+inline int TrainLmEpochsToMuMax(const TinyProblem& f, Vec x, int max_epochs, bool mean_normalised,
+                                const LmParams& q) {
+  double perf = f.Perf(x);
+  const auto n = x.size();
+  const double scale = mean_normalised ? 1.0 / f.num_errors() : 1.0;
+  double mu = q.mu;
+  for (int e = 0; e < max_epochs; ++e) {
+    if (mu >= q.mu_max) return e;
+    Vec r;
+    Mat jac;
+    f.Jacobian(x, &r, &jac);
+    const Mat jj = scale * jac.transpose() * jac;
+    const Vec je = scale * jac.transpose() * r;
+    while (mu <= q.mu_max) {
+      const Vec x2 = x - (jj + mu * Mat::Identity(n, n)).llt().solve(je);
+      const double perf2 = f.Perf(x2);
+      if (perf2 < perf) {
+        x = x2;
+        perf = perf2;
+        mu = std::max(mu * q.mu_dec, 1e-20);
+        break;
+      }
+      mu *= q.mu_inc;
+    }
+  }
+  return max_epochs;
 }
 
 // trainbr (MacKay 1992 in the Gauss-Newton form of Foresee & Hagan 1997): LM on

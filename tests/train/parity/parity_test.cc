@@ -258,6 +258,18 @@ TEST(MatlabParity, SrchbacUnderTraincgp) {
                                parity::CgUpdate::kPolakRibiere, parity::Search::kBac));
 }
 
+// The 2002 preset: NNT 4's traincgf with its srchcha (no abs() on the first-step estimate, no
+// minimum-step guard, tol only ever decreased).
+TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
+  const Fixture fixture = Small();
+  MinimizerOptions options = MatlabLegacy2002Options(Algorithm::kConjugateGradientFletcherReeves);
+  options.stopping.min_gradient = 0.0;
+  options.stopping.max_fail = 0;
+  ExpectParity(fixture, options,
+               parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
+                               parity::CgUpdate::kFletcherReeves, parity::Search::kCha2002));
+}
+
 // --- quasi-Newton with srchbac (their default) ----------------------------------------------------
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
@@ -280,10 +292,47 @@ TEST(MatlabParity, TrainlmR2012bFirstEpochs) {
                parity::TrainLm(fixture.reference, fixture.x0, kEpochs, true));
 }
 
-TEST(MatlabParity, TrainlmR2008StepFirstEpochs) {
+// The 2002 preset keeps the pre-R2012b step, -(J^T J + mu I) \\ J^T e with plain sums (NNT 4's
+// and the 2008 trainlm).
+TEST(MatlabParity, TrainlmLegacy2002PresetKeepsTheSumStep) {
   const Fixture fixture = Small();
-  ExpectParity(fixture, Options(Algorithm::kLevenbergMarquardt),
-               parity::TrainLm(fixture.reference, fixture.x0, kEpochs, false));
+  MinimizerOptions options = MatlabLegacy2002Options(Algorithm::kLevenbergMarquardt);
+  options.stopping.min_gradient = 0.0;
+  options.stopping.max_fail = 0;
+  ExpectParity(fixture, options, parity::TrainLm(fixture.reference, fixture.x0, kEpochs, false));
+}
+
+// The epoch in which mu passes mu_max counts (weights unchanged) and the run stops at the next
+// epoch's test mu >= mu_max. The case: a start where the first trial at mu fails, with mu_max
+// between mu and mu * mu_inc, so MATLAB reports one epoch.
+TEST(MatlabParity, TrainlmCountsTheEpochInWhichMuPassesMuMax) {
+  const Fixture fixture = Small();
+  parity::LmParams params;
+  Vector start;
+  bool found = false;
+  for (double stretch : {1.0, 2.0, 3.0, 5.0, 8.0}) {
+    for (double mu : {1e-12, 1e-9, 1e-6, 1e-3}) {
+      params.mu = mu;
+      params.mu_max = 5.0 * mu;  // one failure (mu *= 10) passes it
+      start = stretch * fixture.x0;
+      if (parity::TrainLmEpochsToMuMax(fixture.reference, start, 5, true, params) == 1) {
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  ASSERT_TRUE(found) << "no start found whose first trainlm trial fails";
+  NetworkObjective objective(fixture.spec, fixture.reference.p, fixture.reference.t);
+  MinimizerOptions options = Options(Algorithm::kLevenbergMarquardt);
+  options.levenberg_marquardt.mu = params.mu;
+  options.levenberg_marquardt.mu_max = params.mu_max;
+  options.stopping.max_epochs = 5;
+  Vector x = start;
+  const TrainingSummary summary = Minimize(objective, options, &x);
+  EXPECT_EQ(summary.stop_reason, StopReason::kMuMax) << summary.message;
+  EXPECT_EQ(summary.epochs, 1) << "MATLAB counts the epoch in which mu passed mu_max";
+  EXPECT_EQ(x, start) << "that epoch leaves the weights unchanged";
 }
 
 TEST(MatlabParity, TrainbrFirstEpochs) {
