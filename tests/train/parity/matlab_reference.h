@@ -836,10 +836,14 @@ inline int TrainLmEpochsToMuMax(const TinyProblem& f, Vec x, int max_epochs, boo
 
 // trainbr (MacKay 1992 in the Gauss-Newton form of Foresee & Hagan 1997): LM on
 // F = beta E_D + alpha E_W (E_D = sum of squared errors, E_W = sum of squared weights), from
-// gamma = N_w, beta = (m - gamma) / (2 E_D), alpha = gamma / (2 E_W); after each successful step
-// gamma = N_w - alpha tr((beta J^T J + alpha I)^-1) with J^T J of the epoch's start point, and
-// alpha, beta re-estimated at the new point. Reports E_D / m (mse) as the performance.
-inline Trajectory TrainBr(const TinyProblem& f, Vec x, int epochs, const LmParams& q = {0.005}) {
+// gamma = N_w, beta = (m - gamma) / (2 E_D) (1 if not positive), alpha = gamma / (2 E_W); after
+// each epoch whose mu stayed <= mu_max, gamma = N_w - alpha tr((beta J^T J + alpha I)^-1) and
+// alpha, beta re-estimated at the new point. R2012b (jacobian_at_new_point = true) takes J^T J at
+// the new point (it re-evaluates the Jacobian after the step, before gamma); NNT 4 (2002) and
+// the 2008 trainbr use the J^T J of the epoch's start. (R2012b's mse-scaled beta and jj give the
+// same F and step as these sums.) Reports E_D / m (mse) as the performance.
+inline Trajectory TrainBr(const TinyProblem& f, Vec x, int epochs, bool jacobian_at_new_point,
+                          const LmParams& q = {0.005}) {
   Trajectory tr;
   const auto n = x.size();
   const double m = f.num_errors();
@@ -876,7 +880,12 @@ inline Trajectory TrainBr(const TinyProblem& f, Vec x, int epochs, const LmParam
       mu *= q.mu_inc;
     }
     if (mu <= q.mu_max) {
-      gamma = static_cast<double>(n) - alpha * (beta * jj + alpha * eye).inverse().trace();
+      Mat jj_gamma = jj;
+      if (jacobian_at_new_point) {
+        f.Jacobian(x, &r, &jac);
+        jj_gamma = jac.transpose() * jac;
+      }
+      gamma = static_cast<double>(n) - alpha * (beta * jj_gamma + alpha * eye).inverse().trace();
       alpha = ssx == 0 ? 1.0 : gamma / (2.0 * ssx);
       beta = sse == 0 ? 1.0 : (m - gamma) / (2.0 * sse);
       perf = beta * sse + alpha * ssx;
