@@ -133,6 +133,62 @@ TEST(MatlabParityReference, GradientJacobianAndPerformanceAreConsistent) {
   }
 }
 
+// Two forms written independently agree: trainoss's Battiti direction is BFGS's from H = I after
+// one update, so with srchbac (which ignores the delta the trainers pass) both make the same
+// first two steps.
+TEST(MatlabParityReference, OneStepSecantMatchesBfgsOverTwoEpochs) {
+  const Fixture fixture = Small();
+  for (parity::Search search : {parity::Search::kBac}) {
+    const Trajectory bfgs = parity::TrainBfg(fixture.reference, fixture.x0, 2, search);
+    const Trajectory oss = parity::TrainOss(fixture.reference, fixture.x0, 2, search);
+    for (int k = 1; k <= 2; ++k) {
+      EXPECT_NEAR(oss.perf[k], bfgs.perf[k], 1e-13 * bfgs.perf[k]);
+      EXPECT_LE((oss.x[k] - bfgs.x[k]).lpNorm<Eigen::Infinity>(), 1e-12);
+    }
+  }
+}
+
+// trainlm's mean-normalised (R2012b) step with mu equals the summed step with m mu, epoch by
+// epoch (the mu updates are multiplicative), so the normalisation is the only difference.
+TEST(MatlabParityReference, MeanNormalisedLmIsTheSumStepWithScaledMu) {
+  const Fixture fixture = Small();
+  const double m = fixture.reference.num_errors();
+  parity::LmParams mean_form, sum_form;
+  sum_form.mu = m * mean_form.mu;
+  sum_form.mu_max = m * mean_form.mu_max;
+  const Trajectory a = parity::TrainLm(fixture.reference, fixture.x0, kEpochs, true, mean_form);
+  const Trajectory b = parity::TrainLm(fixture.reference, fixture.x0, kEpochs, false, sum_form);
+  for (int k = 1; k <= kEpochs; ++k) EXPECT_NEAR(a.perf[k], b.perf[k], 1e-12 * b.perf[k]);
+}
+
+// Every reference search returns E and grad E of the point it moved to, and never a higher cost.
+TEST(MatlabParityReference, LineSearchesReturnTheirPointsCostAndGradient) {
+  const Fixture fixture = Small();
+  const auto& f = fixture.reference;
+  for (parity::Search search : {parity::Search::kCha, parity::Search::kCha2002,
+                                parity::Search::kBac, parity::Search::kGol, parity::Search::kBre}) {
+    const Vector& x = fixture.x0;
+    const Vector g0 = f.Gradient(x);
+    for (double length : {0.05, 1.0, 20.0}) {  // short, about right, far too long
+      const Vector d = -length * g0 / g0.norm();
+      Vector g = g0;
+      double perf = f.Perf(x), delta = 0.01, tol = 0.01 / 20;
+      const double a = parity::RunSearch(search, f, x, d, &g, &perf, g0.dot(d), &delta, &tol,
+                                         0.0, parity::LineParams{});
+      EXPECT_GT(a, 0.0) << static_cast<int>(search) << " length " << length;
+      EXPECT_LE(perf, f.Perf(x));
+      EXPECT_NEAR(perf, f.Perf(x + a * d), 1e-15);
+      EXPECT_LE((g - f.Gradient(x + a * d)).lpNorm<Eigen::Infinity>(), 1e-15);
+      EXPECT_GE(delta, 0.01);
+      if (search == parity::Search::kCha2002) {
+        EXPECT_LE(tol, delta / 20);  // NNT 4 only ever decreases tol
+      } else {
+        EXPECT_NEAR(tol, delta / 20, 1e-15 * delta);
+      }
+    }
+  }
+}
+
 // --- gradient descent family ------------------------------------------------------------------
 
 TEST(MatlabParity, TraingdFirstEpochs) {
