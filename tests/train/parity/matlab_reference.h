@@ -15,9 +15,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace propsense::train::parity {
@@ -695,24 +697,47 @@ inline Trajectory TrainCg(const TinyProblem& f, Vec x, int epochs, CgUpdate upda
   return tr;
 }
 
-// trainbfg (Gill, Murray & Wright 1981 p. 119): the Hessian approximation H (not its inverse),
-// H += g_old g_old^T / (g_old^T d_old) + y y^T / (y^T s), d = -H \ g, reset to I and -g when
-// g.d > 0; the search starts from delta = 1 every epoch.
+// trainbfg (Gill, Murray & Wright 1981 p. 119), current form: the Hessian approximation H (not
+// its inverse), H += g_old g_old^T / (g_old^T d_old) + y y^T / (y^T s) (each term only when its
+// denominator is non-zero; H kept when the result has a NaN or is rank deficient), d = -H \ g,
+// reset to I and -g when g.d > 0. The search gets the carried delta (srchbac ignores it), and a
+// step a <= tol (the tol the search returns) restarts from I, -g and ch_perf = perf, as the very
+// first epoch does. (NNT 4 reset delta to 1 before every search and had no guards.)
+inline int MatlabRank(const Mat& h) {  // rank() with MATLAB's default tolerance
+  Eigen::JacobiSVD<Mat> svd(h);
+  const Vec sv = svd.singularValues();
+  const double eps = std::nextafter(sv[0], std::numeric_limits<double>::infinity()) - sv[0];
+  const double tol = static_cast<double>(std::max(h.rows(), h.cols())) * eps;
+  int rank = 0;
+  for (Eigen::Index i = 0; i < sv.size(); ++i) rank += sv[i] > tol ? 1 : 0;
+  return rank;
+}
+
 inline Trajectory TrainBfg(const TinyProblem& f, Vec x, int epochs, Search search,
                            const LineParams& q = {}) {
   Trajectory tr;
   const auto n = x.size();
   double perf = f.Perf(x);
   tr.Add(x, perf);
-  double delta = q.delta, tol = q.delta / q.scale_tol, perf_old = perf, ch_perf = perf;
-  Vec g = f.Gradient(x), g_old = g, d = -g, step;
+  double delta = q.delta, tol = q.delta / q.scale_tol, perf_old = perf, ch_perf = perf, a = 0;
+  Vec g = f.Gradient(x), g_old = g, d = -g, step = Vec::Zero(n);
   Mat h = Mat::Identity(n, n);
   for (int e = 0; e < epochs; ++e) {
-    if (e > 0) {
+    if (a <= tol) {  // first epoch, and after a (near) zero step
+      perf_old = perf;
+      ch_perf = perf;
+      g_old = g;
+      h = Mat::Identity(n, n);
+      d = -g;
+    } else {
       const Vec dg = g - g_old;
       ch_perf = perf - perf_old;
       perf_old = perf;
-      h += g_old * g_old.transpose() / g_old.dot(d) + dg * dg.transpose() / dg.dot(step);
+      const Mat h_before = h;
+      const double den1 = g_old.dot(d), den2 = dg.dot(step);
+      if (den1 != 0) h += g_old * g_old.transpose() / den1;
+      if (den2 != 0) h += dg * dg.transpose() / den2;
+      if (h.hasNaN() || MatlabRank(h) != n) h = h_before;
       d = -h.partialPivLu().solve(g);
       if (g.dot(d) > 0) {
         h = Mat::Identity(n, n);
@@ -720,8 +745,7 @@ inline Trajectory TrainBfg(const TinyProblem& f, Vec x, int epochs, Search searc
       }
       g_old = g;
     }
-    delta = 1;
-    const double a = RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
+    a = RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
     step = a * d;
     x += step;
     tr.Add(x, perf);

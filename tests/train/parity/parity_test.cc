@@ -414,12 +414,13 @@ TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainbfg calls srchbac whose first trial is max(1, |2 "
-         "ch_perf/dperf|) with ch_perf the last epoch's change (perf at epoch 0); libtrain "
-         "always starts quasi-Newton searches at 1 (equal at epoch 0 here, where 2 perf/|g|^2 "
-         "= 0.30 < 1); also MATLAB always updates H (Hessian form, d = -H\\g) where libtrain "
-         "skips the inverse update when s.y <= 1e-12 |s||y|; split at epoch 2: perf "
-         "0.36913662730144192 vs MATLAB 0.23105313643909986";
+      << "departs from MATLAB R2012b: trainbfg calls srchbac, whose first trial is max(1, "
+         "|2 ch_perf/dperf|) with ch_perf the last epoch's change (perf at epoch 0 and after a "
+         "reset); libtrain always starts quasi-Newton searches at 1 (equal at epoch 0 here, where "
+         "2 perf/|g|^2 = 0.30 < 1); MATLAB also restarts from H = I when a step a <= tol, adds "
+         "each H term only when its denominator is non-zero and keeps H when rank deficient, "
+         "where libtrain skips the inverse update when s.y <= 1e-12 |s||y|; split at epoch 2: "
+         "perf 0.36913662730144192 vs MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBfgs),
                parity::TrainBfg(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
