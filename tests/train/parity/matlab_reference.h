@@ -510,7 +510,9 @@ inline double SrchBac(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
     have_g = true;
   };
   int retcode = 4;
-  while (retcode > 3) {
+  // MATLAB loops until retcode <= 3; the pass cap only keeps a pathological case (lambda == 1
+  // with no expansion possible, which MATLAB would never leave) from hanging a test.
+  for (int pass = 0; retcode > 3 && pass < 10000; ++pass) {
     if (std::isnan(perfb)) return 0.0;
     if (alpha_ok(perfb, lambda)) {
       if (!have_g) grad_at(lambda);
