@@ -1,13 +1,15 @@
 #pragma once
 // A small, plain reference implementation of the MATLAB shallow-network training functions'
-// epochs, for the parity tests (issue 13 part 2). Written from the published algorithms as the
-// MATLAB toolbox documents them (training-reference §2; Moller 1993 for trainscg; Charalambous
-// 1992 for srchcha; Dennis & Schnabel 1983 A6.3.1mod for srchbac; Scales 1985 pp. 33, 46 for
-// srchgol, srchbre; Battiti 1992 for trainoss; Gill, Murray & Wright 1981 p. 119 for trainbfg;
-// Riedmiller & Braun 1993 for trainrp; Hagan & Menhaj 1994 for trainlm; Foresee & Hagan 1997
-// for trainbr; Nguyen & Widrow 1990 for initnw) and deliberately independent of libtrain: no
-// libtrain header is included here. Everything is O(n^2)-simple, loops and dense matrices, for
-// networks of a dozen weights.
+// epochs, for the parity tests (issue 13 part 2). Written from the published algorithms
+// (training-reference §2; Moller 1993 for trainscg; Charalambous 1992 for srchcha; Dennis &
+// Schnabel 1983 A6.3.1mod for srchbac; Scales 1985 pp. 33, 46, 78 for srchgol, srchbre and the
+// CG family; Powell 1977 for traincgb; Battiti 1992 for trainoss; Gill, Murray & Wright 1981
+// p. 119 for trainbfg; Riedmiller & Braun 1993 for trainrp; Hagan & Menhaj 1994 for trainlm;
+// Foresee & Hagan 1997 for trainbr; Nguyen & Widrow 1990 for initnw) with MATLAB's own choices
+// (first steps, carried tolerances, restart counters, guards) as its function files describe
+// them where training-reference is silent: the current (R2012b and later) form unless a
+// function says NNT 4 (2002). Deliberately independent of libtrain: no libtrain header is
+// included here. Everything is plain loops and dense matrices, for networks of a dozen weights.
 //
 // Conventions: g is the gradient of the performance (mse), d the search direction, "epoch" the
 // 0-based loop counter of MATLAB's `for epoch = 0:epochs` (the update done in loop pass e turns
@@ -27,7 +29,7 @@ namespace propsense::train::parity {
 using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 
-// One hidden tansig layer and a purelin output layer, in the flat parameter order of a 
+// One hidden tansig layer and a purelin output layer, in the flat parameter order of a
 // column-major [W1 | b1] (hidden x (inputs + 1)) followed by [W2 | b2] (outputs x (hidden + 1)):
 // the order MATLAB's getwb uses per layer as well.
 struct TinyProblem {
@@ -286,8 +288,11 @@ inline double SrchCha(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
   pick();
   double bma = b - a;
   int cnt2 = 0;
-  while (bma > *tol && (!r2012b || (perfb != perfa && cnt2 < 100)) &&
-         (minperf > *perf + q.alpha * amin * dperf || std::abs(dperfmin) > std::abs(q.beta * dperf))) {
+  const auto not_done = [&] {
+    return minperf > *perf + q.alpha * amin * dperf ||
+           std::abs(dperfmin) > std::abs(q.beta * dperf);
+  };
+  while (bma > *tol && (!r2012b || (perfb != perfa && cnt2 < 100)) && not_done()) {
     if (dperfb < 0 && (!r2012b || *delta > q.minstep)) {
       *delta = perfb > perfa ? *delta / scale : scale * *delta;
     } else {
@@ -432,7 +437,8 @@ inline double SrchBre(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
           for (int j = 2; j > i; --j)
             if (z[j] < z[j - 1]) { std::swap(z[j], z[j - 1]); std::swap(pp[j], pp[j - 1]); }
         const double num = (z[2] * z[2] - z[1] * z[1]) * pp[0] +
-                           (z[1] * z[1] - z[0] * z[0]) * pp[2] + (z[0] * z[0] - z[2] * z[2]) * pp[1];
+                           (z[1] * z[1] - z[0] * z[0]) * pp[2] +
+                           (z[0] * z[0] - z[2] * z[2]) * pp[1];
         const double den = (z[2] - z[1]) * pp[0] + (z[1] - z[0]) * pp[2] + (z[0] - z[2]) * pp[1];
         if (den == 0) break;
         const double star = 0.5 * num / den;

@@ -47,7 +47,9 @@ struct Fixture {
     spec.num_outputs = 1;
     x0.resize(reference.num_parameters());
     // Fixed, unremarkable starting weights (no symmetry between the hidden neurons).
-    for (Eigen::Index i = 0; i < x0.size(); ++i) x0[i] = 0.9 * std::sin(1.7 * static_cast<double>(i) + 0.3);
+    for (Eigen::Index i = 0; i < x0.size(); ++i) {
+      x0[i] = 0.9 * std::sin(1.7 * static_cast<double>(i) + 0.3);
+    }
   }
 };
 
@@ -189,7 +191,7 @@ TEST(MatlabParityReference, LineSearchesReturnTheirPointsCostAndGradient) {
   }
 }
 
-// --- gradient descent family ------------------------------------------------------------------
+// --- gradient descent family ---------------------------------------------------------------------
 
 TEST(MatlabParity, TraingdFirstEpochs) {
   const Fixture fixture = Small();
@@ -260,7 +262,7 @@ TEST(MatlabParity, TraingdxWithRejectedEpochs) {
   ExpectParity(fixture, options, ref);
 }
 
-// --- trainrp ------------------------------------------------------------------------------------
+// --- trainrp -------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainrpFirstEpochs) {
   GTEST_SKIP()
@@ -273,7 +275,7 @@ TEST(MatlabParity, TrainrpFirstEpochs) {
                parity::TrainRp(fixture.reference, fixture.x0, kEpochs));
 }
 
-// --- trainscg -----------------------------------------------------------------------------------
+// --- trainscg ------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainscgFirstEpochs) {
   GTEST_SKIP()
@@ -292,7 +294,7 @@ TEST(MatlabParity, TrainscgFirstEpochs) {
                parity::TrainScg(fixture.reference, fixture.x0, kEpochs), 9);
 }
 
-// --- conjugate gradient with srchcha (the CG default) -------------------------------------------
+// --- conjugate gradient with srchcha (the CG default) --------------------------------------------
 
 TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
   GTEST_SKIP()
@@ -344,7 +346,7 @@ TEST(MatlabParity, TraincgbSrchchaFirstEpochs) {
                                parity::CgUpdate::kPowellBeale, parity::Search::kCha));
 }
 
-// --- the other line searches, under traincgp (direction logic checked above) --------------------
+// --- the other line searches, under traincgp (direction logic checked above) ---------------------
 
 MinimizerOptions CgpWith(LineSearchType type) {
   MinimizerOptions options = Options(Algorithm::kConjugateGradientPolakRibiere);
@@ -410,7 +412,7 @@ TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
                                parity::CgUpdate::kFletcherReeves, parity::Search::kCha2002));
 }
 
-// --- quasi-Newton with srchbac (their default) ----------------------------------------------------
+// --- quasi-Newton with srchbac (their default) ---------------------------------------------------
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
   GTEST_SKIP()
@@ -517,7 +519,7 @@ TEST(MatlabParity, TrainbrLegacy2002PresetKeepsTheStartJacobian) {
   ExpectParity(fixture, options, parity::TrainBr(fixture.reference, fixture.x0, kEpochs, false));
 }
 
-// --- a second shape, for the trainers whose restart period (N = 13) then lies beyond 10 epochs --
+// --- a second shape, for the trainers whose restart period (N = 13) then lies beyond 10 epochs ---
 
 TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
   GTEST_SKIP()
@@ -532,7 +534,7 @@ TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
                                parity::CgUpdate::kPolakRibiere, parity::Search::kCha));
 }
 
-// --- initnw ---------------------------------------------------------------------------------------
+// --- initnw --------------------------------------------------------------------------------------
 
 // MATLAB initnw/calcnw on a tansig layer of S neurons fed by R inputs in [-1, 1] (mapminmax):
 // rows of magnitude 0.7 S^(1/R) (Nguyen & Widrow 1990), biases wMag linspace(-1, 1, S) sign(w_i1),
