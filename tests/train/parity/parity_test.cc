@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "propsense/train/minimizer.h"
 #include "propsense/train/network.h"
@@ -536,34 +537,40 @@ TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
 
 // --- initnw --------------------------------------------------------------------------------------
 
-// MATLAB initnw/calcnw on a tansig layer of S neurons fed by R inputs in [-1, 1] (mapminmax):
-// rows of magnitude 0.7 S^(1/R) (Nguyen & Widrow 1990), biases wMag linspace(-1, 1, S) sign(w_i1),
-// both then scaled to tansig's active region [-2, 2] (x 2, offset 0). A purelin layer has no
-// finite active region and gets rands: weights and biases uniform in [-1, 1].
+// MATLAB initnw/calcnw on a layer of S neurons fed by R inputs in [-1, 1] (mapminmax): rows of
+// magnitude wMag = 0.7 S^(1/R) (Nguyen & Widrow 1990), biases wMag linspace(-1, 1, S) sign(w_i1),
+// both then mapped from [-1, 1] to the transfer function's active region [n1, n2]: times
+// (n2 - n1) / 2, plus (n1 + n2) / 2 on the biases; tansig's region is [-2, 2], logsig's [-4, 4].
+// A purelin layer has no finite active region and gets rands: weights and biases uniform in
+// [-1, 1].
 TEST(MatlabParity, InitnwHiddenLayerFollowsCalcnw) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: calcnw maps the Nguyen-Widrow weights and biases to "
-         "tansig's active region [-2, 2] (x 2): |w_i| = 1.4 S^(1/R) = 3.1305 for S = 5, R = 2, "
-         "biases 3.1305 linspace(-1, 1, S) sign(w_i1); libtrain uses the paper's 0.7 S^(1/R) = "
-         "1.5652 (logsig's region [-4, 4] would be x 4)";
-  NetworkSpec spec;
-  spec.num_inputs = 2;
-  spec.hidden_sizes = {5};
-  spec.num_outputs = 1;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    InitializationOptions init;
-    init.seed = seed;
-    Network net(spec);
-    net.Initialize(init);
-    const Matrix w = net.weights(0);
-    const Vector b = net.bias(0);
-    const double s = 5, r = 2;
-    const double magnitude = 2.0 * 0.7 * std::pow(s, 1.0 / r);
-    for (int i = 0; i < 5; ++i) {
-      EXPECT_NEAR(w.row(i).norm(), magnitude, 1e-12) << "seed " << seed << " neuron " << i;
-      const double spread = -1.0 + 2.0 * i / (s - 1);
-      const double sign = w(i, 0) > 0 ? 1.0 : (w(i, 0) < 0 ? -1.0 : 0.0);
-      EXPECT_NEAR(b[i], magnitude * spread * sign, 1e-12) << "seed " << seed << " neuron " << i;
+      << "departs from MATLAB R2012b: calcnw maps the Nguyen-Widrow weights and biases to the "
+         "transfer function's active region (tansig [-2, 2]: x 2, logsig [-4, 4]: x 4): for "
+         "tansig, S = 5, R = 2, |w_i| = 1.4 S^(1/R) = 3.1305 and biases 3.1305 linspace(-1, 1, "
+         "S) sign(w_i1); libtrain uses the paper's 0.7 S^(1/R) = 1.5652 for both";
+  for (const auto& [activation, half_width] :
+       {std::pair{Activation::kTanh, 2.0}, std::pair{Activation::kLogistic, 4.0}}) {
+    NetworkSpec spec;
+    spec.num_inputs = 2;
+    spec.hidden_sizes = {5};
+    spec.hidden_activations = {activation};
+    spec.num_outputs = 1;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      InitializationOptions init;
+      init.seed = seed;
+      Network net(spec);
+      net.Initialize(init);
+      const Matrix w = net.weights(0);
+      const Vector b = net.bias(0);
+      const double s = 5, r = 2;
+      const double magnitude = half_width * 0.7 * std::pow(s, 1.0 / r);
+      for (int i = 0; i < 5; ++i) {
+        EXPECT_NEAR(w.row(i).norm(), magnitude, 1e-12) << "seed " << seed << " neuron " << i;
+        const double spread = -1.0 + 2.0 * i / (s - 1);
+        const double sign = w(i, 0) > 0 ? 1.0 : (w(i, 0) < 0 ? -1.0 : 0.0);
+        EXPECT_NEAR(b[i], magnitude * spread * sign, 1e-12) << "seed " << seed << " neuron " << i;
+      }
     }
   }
 }
