@@ -6,10 +6,13 @@
 // suite stays green until the trainer is fixed; the reference stays the truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "propsense/train/minimizer.h"
 #include "propsense/train/network.h"
