@@ -359,6 +359,472 @@ Search Brent(LineFunction& line, const LineSearchOptions& o, double phi0, double
   return {xb, fb};
 }
 
+// ---------------------------------------------------------------------------------------------
+// The MATLAB forms (stateful overload). Each follows the function file's published description
+// as training-reference §2b and issue 13 summarise it, with MATLAB's first steps, carried delta
+// and tol, and guards.
+
+// MATLAB's min and max ignore NaN operands (std::min/max do not); the MATLAB forms use these so
+// that a NaN interpolation falls back to the other bound as MATLAB's would.
+double MatlabMin(double p, double q) {
+  if (std::isnan(p)) return q;
+  if (std::isnan(q)) return p;
+  return std::min(p, q);
+}
+double MatlabMax(double p, double q) {
+  if (std::isnan(p)) return q;
+  if (std::isnan(q)) return p;
+  return std::max(p, q);
+}
+
+// Largest number of passes of srchbac's main loop. MATLAB has none; its loop cannot end when
+// the first step is exactly 1, satisfies the alpha but not the beta condition, and cannot be
+// extended (|d| >= maxstep). The cap only ends that case (no evaluations happen in it).
+constexpr int kMatlabBacktrackingPassCap = 10000;
+// Safety cap on the evaluations of srchgol's and srchbre's reductions (MATLAB has none; tol
+// ends them after a few dozen at most in every finite case).
+constexpr int kMatlabReductionEvaluationCap = 10000;
+// srchcha's section-step cap (R2012b).
+constexpr int kMatlabCharalambousSectionCap = 100;
+
+// E(origin + a d) and its slope, origin = x (+ a shift srchgol may apply), with evaluation
+// counts; non-finite costs are +infinity (slope +infinity too).
+class MatlabLine {
+ public:
+  MatlabLine(DifferentiableFunction& f, const Eigen::Ref<const Vector>& x,
+             const Eigen::Ref<const Vector>& d, Vector* point, Vector* gradient)
+      : f_(f), origin_(x), d_(d), point_(*point), gradient_(*gradient) {}
+
+  double Cost(double a) { return Evaluate(a, false, nullptr); }
+  double CostAndSlope(double a, double* slope) { return Evaluate(a, true, slope); }
+  // origin <- origin + s d (srchgol's probe behind the start).
+  void ShiftOrigin(double s) {
+    origin_ += s * d_;
+    shifted_ = true;
+    shift_ += s;
+    has_last_ = false;
+  }
+  bool shifted() const { return shifted_; }
+  double shift() const { return shift_; }
+
+  // Leaves point = origin + a d and gradient = its gradient (reusing the last evaluation when
+  // it was there with a gradient); returns the cost. a == 0 from the unshifted origin is the
+  // start: (cost0, gradient0), no evaluation.
+  double Finish(double a, double cost0, const Eigen::Ref<const Vector>& gradient0) {
+    if (a == 0.0 && !shifted_) {
+      point_ = origin_;
+      gradient_ = gradient0;
+      return cost0;
+    }
+    if (has_last_ && last_step_ == a && last_has_gradient_) return last_cost_;
+    double slope = 0.0;
+    return CostAndSlope(a, &slope);
+  }
+
+  int num_cost() const { return num_cost_; }
+  int num_gradient() const { return num_gradient_; }
+  int num_non_finite() const { return num_non_finite_; }
+
+ private:
+  double Evaluate(double a, bool with_gradient, double* slope) {
+    point_.noalias() = origin_ + a * d_;
+    double cost = 0.0;
+    const bool ok = f_.Evaluate(point_, &cost, with_gradient ? &gradient_ : nullptr);
+    ++num_cost_;
+    if (with_gradient) ++num_gradient_;
+    has_last_ = true;
+    last_step_ = a;
+    last_has_gradient_ = with_gradient && ok;
+    if (!ok || !std::isfinite(cost)) {
+      ++num_non_finite_;
+      last_has_gradient_ = false;
+      last_cost_ = kInf;
+      if (slope) *slope = kInf;
+      return kInf;
+    }
+    last_cost_ = cost;
+    if (slope) *slope = gradient_.dot(d_);
+    return cost;
+  }
+
+  DifferentiableFunction& f_;
+  Vector origin_;
+  Eigen::Ref<const Vector> d_;
+  Vector& point_;
+  Vector& gradient_;
+  bool shifted_ = false;
+  double shift_ = 0.0;
+  bool has_last_ = false;
+  bool last_has_gradient_ = false;
+  double last_step_ = 0.0;
+  double last_cost_ = kInf;
+  int num_cost_ = 0;
+  int num_gradient_ = 0;
+  int num_non_finite_ = 0;
+};
+
+// MATLAB's estimate of the first step from the last epoch's cost change: |2 ch_perf / E'(0)|
+// (Fletcher 1987, eq. 2.6.8 form a = 2 dE / E'(0)); NNT 4's srchcha takes -2 ch_perf / E'(0)
+// without the abs().
+double FirstStepEstimate(double cost_change, double dphi0, bool with_abs) {
+  const double estimate = -2.0 * cost_change / dphi0;
+  return with_abs ? std::abs(estimate) : estimate;
+}
+
+// srchcha (Charalambous 1992, IEE Proc. G 139(3)): from b = max(delta, |2 ch_perf / E'(0)|),
+// while the slope at b is negative the step changes by a factor 3 (up when E(b) <= E(a),
+// down otherwise; R2012b only while delta > minstep); once it is not, a cubic through
+// (a, E, E') and (b, E, E') gives the next point, kept within [gamma, 1 - gamma] of [a, b].
+// Ends when the best point meets E <= E(0) + alpha a E'(0) and |E'| <= beta |E'(0)|, or b - a
+// <= tol (R2012b also: E(a) == E(b), or 100 sections). Returns the best of a and b.
+Search MatlabCharalambous(MatlabLine& line, const LineSearchOptions& o, double phi0,
+                          double dphi0, LineSearchState* state) {
+  const bool r2012b = o.matlab_release == LineSearchOptions::MatlabRelease::kR2012b;
+  constexpr double kScale = 3.0;  // srchcha's expansion factor
+  const double gamma_far = 1.0 - o.gamma;
+  double delta = MatlabMax(state->delta, FirstStepEstimate(state->cost_change, dphi0, r2012b));
+  double a = 0.0, fa = phi0, da = dphi0;
+  double b = delta, db = 0.0;
+  double fb = line.CostAndSlope(b, &db);
+  double best = 0.0, f_best = 0.0, d_best = 0.0;
+  const auto take_best = [&] {
+    if (fa < fb) {
+      best = a, f_best = fa, d_best = da;
+    } else {
+      best = b, f_best = fb, d_best = db;
+    }
+  };
+  take_best();
+  const auto acceptable = [&] {
+    return f_best <= phi0 + o.alpha * best * dphi0 && std::abs(d_best) <= std::abs(o.beta * dphi0);
+  };
+  int sections = 0;
+  while (b - a > state->tolerance &&
+         (!r2012b || (fb != fa && sections < kMatlabCharalambousSectionCap)) && !acceptable()) {
+    const double width = b - a;
+    if (db < 0.0 && (!r2012b || delta > o.min_step)) {
+      delta = fb > fa ? delta / kScale : delta * kScale;
+    } else {
+      // Minimiser of the cubic through (a, fa, da), (b, fb, db) as an offset from a (Fletcher
+      // 1987, eq. 2.4.9 form), safeguarded to [gamma, 1 - gamma] (b - a).
+      const double z = 3.0 * (fa - fb) / width + da + db;
+      const double w = std::sqrt(z * z - da * db);
+      const double denominator = db - da + 2.0 * w;
+      const double cubic = (r2012b && denominator == 0.0)
+                               ? gamma_far * width
+                               : width * (1.0 - (db + w - z) / denominator);
+      delta = MatlabMax(o.gamma * width, MatlabMin(cubic, gamma_far * width));
+    }
+    const double t = a + delta;
+    double dt = 0.0;
+    const double ft = line.CostAndSlope(t, &dt);
+    ++sections;
+    if (t > b) {
+      a = b, fa = fb, da = db;
+      b = t, fb = ft, db = dt;
+    } else if (dt > 0.0 || ft > fa) {
+      b = t, fb = ft, db = dt;
+    } else {
+      a = t, fa = ft, da = dt;
+    }
+    take_best();
+  }
+  state->delta = std::max(best, o.delta);
+  const double tolerance = state->delta / o.scale_tolerance;
+  if (r2012b || tolerance < state->tolerance) state->tolerance = tolerance;
+  return {best, f_best};
+}
+
+// srchbac (Dennis & Schnabel 1983, A6.3.1mod): first trial lambda = max(1, |2 ch_perf /
+// E'(0)|); while the alpha condition fails, backtrack to the minimiser of a quadratic (first
+// time) or cubic model, limited to [low_limit, up_limit] lambda, until lambda < minlambda.
+// When alpha holds and beta fails on the first pass, lambda doubles (up to maxstep / |d|) while
+// both stay so, then the step is refined between the last good and the first bad lambda.
+// Returns lambda when E(lambda) <= E(0), else 0; delta = max(a, options.delta), tol =
+// delta / scal_tol.
+Search MatlabBacktracking(MatlabLine& line, const LineSearchOptions& o, double phi0,
+                          double dphi0, double direction_norm, LineSearchState* state) {
+  const double min_lambda = std::min(o.min_step / direction_norm, o.min_step / std::abs(dphi0));
+  const double max_lambda = o.max_step / direction_norm;
+  // alpha condition, with Dennis & Schnabel's allowance for a decrease below alpha lambda E'(0)
+  // in absolute terms.
+  const auto alpha_holds = [&](double lambda, double f_lambda) {
+    return f_lambda <= phi0 + o.alpha * lambda * dphi0 ||
+           (f_lambda < phi0 && phi0 < -o.alpha * lambda * dphi0);
+  };
+  double lambda = std::max(1.0, FirstStepEstimate(state->cost_change, dphi0, true));
+  double f_lambda = line.Cost(lambda);
+  double d_lambda = 0.0;
+  bool slope_known = false;
+  const auto slope_at = [&](double at) {
+    line.CostAndSlope(at, &d_lambda);
+    slope_known = true;
+  };
+  double lambda_prev = 0.0, f_prev = 0.0;
+  bool first = true;
+  bool done = false;
+  for (int pass = 0; !done && pass < kMatlabBacktrackingPassCap; ++pass) {
+    if (alpha_holds(lambda, f_lambda)) {
+      if (!slope_known) slope_at(lambda);
+      if (d_lambda < o.beta * dphi0) {
+        if (first && direction_norm < o.max_step) {  // extend while alpha holds, beta fails
+          while (alpha_holds(lambda, f_lambda) && d_lambda < o.beta * dphi0 &&
+                 lambda < max_lambda) {
+            lambda_prev = lambda, f_prev = f_lambda;
+            lambda = std::min(2.0 * lambda, max_lambda);
+            f_lambda = line.Cost(lambda);
+            slope_known = false;
+            if (alpha_holds(lambda, f_lambda)) slope_at(lambda);
+          }
+        }
+        if (lambda < 1.0 || (lambda > 1.0 && f_lambda > phi0 + o.alpha * lambda * dphi0)) {
+          // Refine between lo (alpha holds, beta fails) and lo + width (alpha fails) by the
+          // minimiser of the quadratic through E(lo), E'(lo), E(hi), at least 0.2 width in.
+          double lo = std::min(lambda, lambda_prev);
+          double width = std::abs(lambda_prev - lambda);
+          double f_lo = lambda < lambda_prev ? f_lambda : f_prev;
+          double f_hi = lambda < lambda_prev ? f_prev : f_lambda;
+          while (d_lambda < o.beta * dphi0 && width > min_lambda) {
+            double increment =
+                -d_lambda * width * width / (2.0 * (f_hi - (f_lo + d_lambda * width)));
+            if (increment < 0.2 * width) increment = 0.2 * width;
+            lambda = lo + increment;
+            f_lambda = line.Cost(lambda);
+            slope_known = false;
+            if (f_lambda > phi0 + o.alpha * lambda * dphi0 &&
+                (f_lambda >= phi0 || phi0 >= -o.alpha * lambda * dphi0)) {
+              width = increment;
+              f_hi = f_lambda;
+            } else {
+              slope_at(lambda);
+              if (d_lambda < o.beta * dphi0) {
+                lo = lambda;
+                width -= increment;
+                f_lo = f_lambda;
+              }
+            }
+          }
+          if (d_lambda < o.beta * dphi0 || f_lo < f_lambda) {  // fall back to the good end
+            lambda = lo;
+            f_lambda = line.Cost(lambda);
+            slope_known = false;
+          }
+          done = true;
+        } else if (lambda > 1.0 && f_lambda <= phi0 + o.alpha * lambda * dphi0) {
+          done = true;
+        }
+      } else {
+        done = true;
+      }
+    } else if (lambda < min_lambda) {
+      done = true;  // no acceptable step (MATLAB retcode 1)
+    } else {
+      double candidate;
+      if (first) {
+        // Minimiser of the quadratic through E(0), E'(0), E(lambda) (D&S A6.3.1).
+        candidate = -dphi0 / (2.0 * (f_lambda - phi0 - dphi0));
+      } else {
+        // Minimiser of the cubic through E(0), E'(0), E(lambda), E(lambda_prev) (D&S A6.3.1).
+        const double l = lambda, p = lambda_prev;
+        const double t1 = f_lambda - phi0 - dphi0 * l;
+        const double t2 = f_prev - phi0 - dphi0 * p;
+        const double c3 = (t1 / (l * l) - t2 / (p * p)) / (l - p);
+        const double c2 = (-p * t1 / (l * l) + l * t2 / (p * p)) / (l - p);
+        candidate = c3 == 0.0 ? -dphi0 / (2.0 * c2)
+                              : (-c2 + std::sqrt(c2 * c2 - 3.0 * c3 * dphi0)) / (3.0 * c3);
+      }
+      // A non-finite cost makes both models meaningless (MATLAB's would give NaN and stop):
+      // take the largest reduction allowed instead.
+      if (!std::isfinite(f_lambda)) candidate = o.up_limit * lambda;
+      if (candidate > o.up_limit * lambda) candidate = o.up_limit * lambda;
+      lambda_prev = lambda, f_prev = f_lambda;
+      lambda = candidate < o.low_limit * lambda ? o.low_limit * lambda : candidate;
+      if (std::isnan(lambda)) return {0.0, phi0};  // MATLAB: a NaN step ends with a = 0
+      f_lambda = line.Cost(lambda);
+      slope_known = false;
+    }
+    first = false;
+  }
+  const double step = f_lambda <= phi0 ? lambda : 0.0;
+  state->delta = std::max(step, o.delta);
+  state->tolerance = state->delta / o.scale_tolerance;
+  return {step, step > 0.0 ? f_lambda : phi0};
+}
+
+// srchgol (golden section, Scales 1985 p. 33; tau = 0.618 as MATLAB): first trial b = max(delta,
+// |2 ch_perf / E'(0)|); a probe at -tol d becomes the origin (and b = 2 delta) when it is lower;
+// interval location by doubling b up to bmax while E falls; golden-section reduction while b - a
+// > tol and the best point misses sufficient decrease.
+Search MatlabGoldenSection(MatlabLine& line, const LineSearchOptions& o, double phi0,
+                           double dphi0, LineSearchState* state) {
+  constexpr double kTauMatlab = 1.0 - 0.618;  // srchgol's tau1 (0.618 rounded as in MATLAB)
+  state->delta = MatlabMax(state->delta, FirstStepEstimate(state->cost_change, dphi0, true));
+  const double tol = state->tolerance;
+  double a = 0.0, a_prev = 0.0, b = state->delta;
+  double fa = phi0, fa_prev = phi0;
+  const double f_behind = line.Cost(-tol);
+  if (f_behind < fa) {
+    fa = f_behind;
+    line.ShiftOrigin(-tol);
+    b = 2.0 * state->delta;
+  }
+  double fb = line.Cost(b);
+  while (fa > fb && b < o.bmax) {  // interval location
+    a_prev = a, fa_prev = fa;
+    a = b, fa = fb;
+    b *= 2.0;
+    fb = line.Cost(b);
+  }
+  double c, fc;
+  if (a == a_prev) {
+    c = a + kTauMatlab * (b - a);
+    fc = line.Cost(c);
+  } else {
+    c = a, fc = fa;
+    a = a_prev, fa = fa_prev;
+  }
+  double e = b - kTauMatlab * (b - a);
+  double fe = line.Cost(e);
+  double f_best = std::min(std::min(fa, fb), std::min(fc, fe));
+  // Ties go to b, then c, then e, then a (MATLAB's selection order).
+  double best = fb <= f_best ? b : fc <= f_best ? c : fe <= f_best ? e : a;
+  for (int evaluations = 0; b - a > tol && f_best >= phi0 + o.alpha * best * dphi0 &&
+                            evaluations < kMatlabReductionEvaluationCap;
+       ++evaluations) {
+    if ((fc < fe && fb >= std::min(fa, std::min(fc, fe))) ||
+        fa < std::min(fb, std::min(fc, fe))) {  // the minimum lies in [a, e]
+      b = e, fb = fe;
+      e = c, fe = fc;
+      c = a + kTauMatlab * (b - a);
+      if (c == a) b = c = e = a;  // the interval is below round-off
+      fc = line.Cost(c);
+      if (fc < f_best) f_best = fc, best = c;
+    } else {  // in [c, b]
+      a = c, fa = fc;
+      c = e, fc = fe;
+      e = b - kTauMatlab * (b - a);
+      if (e == b) b = c = e = a;
+      fe = line.Cost(e);
+      if (fe < f_best) f_best = fe, best = e;
+    }
+  }
+  state->delta = std::max(best, o.delta);
+  state->tolerance = state->delta / o.scale_tolerance;
+  return {best, f_best};
+}
+
+// srchbre (Brent 1973 ch. 5 as MATLAB varies it; Scales 1985 p. 46): first trial b =
+// max(delta, |2 ch_perf / E'(0)|), interval location by doubling up to bmax; an interior point
+// by golden sections of [a, b] while it is not below E(b); then quadratic interpolation through
+// the three interior points (golden section when it falls outside (a, b) or the points are too
+// close), keeping E(a) at or above the new points (else b moves in and a new golden interior
+// point is taken), while b - a > tol and the current point misses sufficient decrease.
+Search MatlabBrent(MatlabLine& line, const LineSearchOptions& o, double phi0, double dphi0,
+                   LineSearchState* state) {
+  constexpr double kTauMatlab = 1.0 - 0.618;
+  state->delta = MatlabMax(state->delta, FirstStepEstimate(state->cost_change, dphi0, true));
+  const double tol = state->tolerance;
+  double a = 0.0, a_prev = 0.0, b = state->delta;
+  double fa = phi0, fa_prev = phi0;
+  double fb = line.Cost(b);
+  while (fa > fb && b < o.bmax) {
+    a_prev = a, fa_prev = fa;
+    a = b, fa = fb;
+    b *= 2.0;
+    fb = line.Cost(b);
+  }
+  // v, w, u: Brent's three interior points (u the current, w the one before, v the oldest).
+  double v = a, w = a, u = a, fv = fa, fw = fa, fu = fa;
+  const auto golden_interior = [&] {
+    v = a + kTauMatlab * (b - a);
+    w = u = v;
+    fv = line.Cost(v);
+    fw = fu = fv;
+  };
+  if (a == a_prev) {  // E rose at the first trial: find an interior point below E(b)
+    fv = fb;
+    v = b;
+    while (fv >= fb && v == b && b - a > tol) {
+      golden_interior();
+      if (fv >= fb && fa <= fv) b = v, fb = fv;
+    }
+  } else {
+    v = w = u = a;
+    fv = fw = fu = fa;
+    a = a_prev, fa = fa_prev;
+  }
+  double span_max = w, span_min = w;
+  for (int evaluations = 0; b - a > tol && fu >= phi0 + o.alpha * u * dphi0 &&
+                            evaluations < kMatlabReductionEvaluationCap;
+       ++evaluations) {
+    double trial = 0.0;
+    bool golden = true;
+    if (w != u && w != v && u != v && span_max - span_min > 0.02 * (b - a)) {
+      // Vertex of the parabola through the three points, sorted by abscissa (ties keep order).
+      double z[3] = {v, w, u}, fz[3] = {fv, fw, fu};
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 2; j > i; --j) {
+          if (z[j] < z[j - 1]) {
+            std::swap(z[j], z[j - 1]);
+            std::swap(fz[j], fz[j - 1]);
+          }
+        }
+      }
+      const double numerator = (z[2] * z[2] - z[1] * z[1]) * fz[0] +
+                               (z[1] * z[1] - z[0] * z[0]) * fz[2] +
+                               (z[0] * z[0] - z[2] * z[2]) * fz[1];
+      const double denominator =
+          (z[2] - z[1]) * fz[0] + (z[1] - z[0]) * fz[2] + (z[0] - z[2]) * fz[1];
+      if (denominator == 0.0) break;  // MATLAB ends the search on a flat parabola
+      const double vertex = 0.5 * numerator / denominator;
+      if (vertex < b && a < vertex) trial = vertex, golden = false;
+    }
+    if (golden) trial = u >= 0.5 * (a + b) ? u - kTauMatlab * (u - a) : u + kTauMatlab * (b - u);
+    const double f_trial = line.Cost(trial);
+    if (f_trial <= fu) {
+      if (trial < u) {
+        b = u, fb = fu;
+      } else if (fa >= f_trial) {
+        a = u, fa = fu;
+      } else {
+        b = u, fb = fu;
+        golden_interior();
+      }
+      v = w, fv = fw;
+      w = u, fw = fu;
+      u = trial, fu = f_trial;
+    } else {
+      if (trial < u) {
+        if (fa >= f_trial) {
+          a = trial, fa = f_trial;
+        } else {
+          b = trial, fb = f_trial;
+          golden_interior();
+        }
+      } else {
+        b = trial, fb = f_trial;
+      }
+      if (f_trial <= fw || w == u) {
+        v = w, fv = fw;
+        w = trial, fw = f_trial;
+      } else if (f_trial <= fv || v == u || v == w) {
+        v = trial, fv = f_trial;
+      }
+    }
+    span_min = std::min(w, std::min(u, v));
+    span_max = std::max(w, std::max(u, v));
+  }
+  // The lowest of a, b, v, w, u (the first of them on ties).
+  const double points[5] = {a, b, v, w, u}, costs[5] = {fa, fb, fv, fw, fu};
+  int lowest = 0;
+  for (int i = 1; i < 5; ++i) {
+    if (costs[i] < costs[lowest]) lowest = i;
+  }
+  state->delta = std::max(points[lowest], o.delta);
+  state->tolerance = state->delta / o.scale_tolerance;
+  return {points[lowest], costs[lowest]};
+}
+
 }  // namespace
 
 std::string_view ToString(LineSearchType type) {
@@ -449,6 +915,56 @@ LineSearchResult LineSearch(LineSearchType type, const LineSearchOptions& option
   result.num_cost_evaluations = line.num_cost();
   result.num_gradient_evaluations = line.num_gradient();
   result.num_non_finite = line.num_non_finite();
+  return result;
+}
+
+LineSearchState LineSearchState::Start(const LineSearchOptions& options) {
+  LineSearchState state;
+  state.delta = options.delta;
+  state.tolerance = options.delta / options.scale_tolerance;
+  return state;
+}
+
+LineSearchResult LineSearch(LineSearchType type, const LineSearchOptions& options,
+                            DifferentiableFunction& f, const Eigen::Ref<const Vector>& x,
+                            const Eigen::Ref<const Vector>& direction, double cost0,
+                            const Eigen::Ref<const Vector>& gradient0, LineSearchState* state,
+                            Vector* x_new, Vector* gradient_new) {
+  LineSearchResult result;
+  const double dphi0 = gradient0.dot(direction);
+  const double direction_norm = direction.norm();
+  x_new->resize(x.size());
+  gradient_new->resize(x.size());
+  MatlabLine line(f, x, direction, x_new, gradient_new);
+  Search search{0.0, cost0};
+  // MATLAB's searches assume a descent direction; without one there is nothing to search
+  // (MATLAB's trainers reset the direction before calling).
+  if (dphi0 < 0.0 && direction_norm > 0.0 && std::isfinite(dphi0)) {
+    switch (type) {
+      case LineSearchType::kCharalambous:
+        search = MatlabCharalambous(line, options, cost0, dphi0, state);
+        break;
+      case LineSearchType::kBacktracking:
+        search = MatlabBacktracking(line, options, cost0, dphi0, direction_norm, state);
+        break;
+      case LineSearchType::kGoldenSection:
+        search = MatlabGoldenSection(line, options, cost0, dphi0, state);
+        break;
+      case LineSearchType::kBrent:
+        search = MatlabBrent(line, options, cost0, dphi0, state);
+        break;
+    }
+  }
+  result.step = search.step;
+  result.origin_offset = line.shift();
+  result.cost = line.Finish(search.step, cost0, gradient0);
+  result.sufficient_decrease =
+      result.step > 0.0 && result.cost <= cost0 + options.alpha * result.step * dphi0;
+  result.num_cost_evaluations = line.num_cost();
+  result.num_gradient_evaluations = line.num_gradient();
+  result.num_non_finite = line.num_non_finite();
+  // MATLAB's trainers apply the step from x whatever origin the search measured it from.
+  x_new->noalias() = x + result.step * direction;
   return result;
 }
 

@@ -251,7 +251,8 @@ inline Trajectory TrainScg(const TinyProblem& f, Vec x, int epochs, double sigma
 
 // ---------------------------------------------------------------------------------------------
 // Line searches. Each returns the step a and updates g (gradient at the new point), perf, and
-// the carried delta and tol, as MATLAB's search functions do.
+// the carried delta and tol, as MATLAB's search functions do. Problem: anything with
+// double Perf(const Vec&) and Vec Gradient(const Vec&) (TinyProblem, or a 1-D test function).
 struct LineParams {  // training-reference §2b
   double scale_tol = 20, alpha = 0.001, beta = 0.1, delta = 0.01, gama = 0.1, low_lim = 0.1,
          up_lim = 0.5, maxstep = 100, minstep = 1.0e-6, bmax = 26;
@@ -264,7 +265,8 @@ enum class Search { kCha, kCha2002, kBac, kGol, kBre };
 // [gama, 1 - gama] of the interval. Carries delta = max(a, param delta) and tol = delta /
 // scale_tol (R2012b: always; NNT 4, 2002: only when smaller). R2012b also stops after 100
 // section steps or when perf(a) == perf(b); NNT 4 takes -2 ch_perf / dperf without abs().
-inline double SrchCha(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
+template <class Problem>
+inline double SrchCha(const Problem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
                       double dperf, double* delta, double* tol, double ch_perf,
                       const LineParams& q, bool r2012b) {
   const double scale = 3.0, gama1 = 1.0 - q.gama;
@@ -334,7 +336,8 @@ inline double SrchCha(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
 // lower; interval location by doubling up to bmax; golden-section reduction (tau = 0.618) while
 // the interval exceeds tol and sufficient decrease is not met. As in MATLAB, the step returned is
 // relative to the (possibly moved) origin while the trainer applies it from the original one.
-inline double SrchGol(const TinyProblem& f, const Vec& x_in, const Vec& d, Vec* g, double* perf,
+template <class Problem>
+inline double SrchGol(const Problem& f, const Vec& x_in, const Vec& d, Vec* g, double* perf,
                       double dperf, double* delta, double* tol, double ch_perf,
                       const LineParams& q) {
   const double tau1 = 1.0 - 0.618, scale = 2.0;
@@ -389,7 +392,8 @@ inline double SrchGol(const TinyProblem& f, const Vec& x_in, const Vec& d, Vec* 
 // interior point found by golden sections of [a, b] while it is not below perf(b), then Brent's
 // reduction keeping perf(a) at or above the new points (else b moves in and a new golden point
 // is taken); stops on a zero quadratic denominator.
-inline double SrchBre(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
+template <class Problem>
+inline double SrchBre(const Problem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
                       double dperf, double* delta, double* tol, double ch_perf,
                       const LineParams& q) {
   const double tau1 = 1.0 - 0.618, scale = 2.0;
@@ -494,7 +498,8 @@ inline double SrchBre(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
 // backtracking by a quadratic, then cubic, fit limited to [low_lim, up_lim] of the step; when
 // the alpha condition holds but the beta (curvature) condition does not, the step is doubled
 // (first pass only, up to maxstep / |d|) and the bracket refined. A rejected search returns 0.
-inline double SrchBac(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
+template <class Problem>
+inline double SrchBac(const Problem& f, const Vec& x, const Vec& d, Vec* g, double* perf,
                       double dperfa, double* delta, double* tol, double ch_perf,
                       const LineParams& q) {
   const double perfa = *perf;
@@ -613,7 +618,8 @@ inline double SrchBac(const TinyProblem& f, const Vec& x, const Vec& d, Vec* g, 
   return a;
 }
 
-inline double RunSearch(Search s, const TinyProblem& f, const Vec& x, const Vec& d, Vec* g,
+template <class Problem>
+inline double RunSearch(Search s, const Problem& f, const Vec& x, const Vec& d, Vec* g,
                         double* perf, double dperf, double* delta, double* tol, double ch_perf,
                         const LineParams& q) {
   switch (s) {
