@@ -5,7 +5,9 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <optional>
 #include <utility>
+#include <vector>
 
 #include "propsense/train/error.h"
 
@@ -55,6 +57,83 @@ void NguyenWidrowLayer(std::mt19937_64& rng, const LayerLayout& layer, double* p
     const double spread = h == 1 ? 0.0 : -1.0 + 2.0 * static_cast<double>(j) / (h - 1);
     b(j) = beta * spread * (w(j, 0) < 0.0 ? -1.0 : 1.0);
   }
+}
+
+// MATLAB's initnw/calcnw form of Nguyen & Widrow (1990) for a layer whose transfer function has
+// a finite active input region [n1, n2] (tansig [-2, 2], logsig [-4, 4]; training-reference,
+// issue 13 parity notes): rows of norm wMag = 0.7 S^(1/R) (S neurons, R inputs including the
+// shortcut columns) in random directions, biases wMag linspace(-1, 1, S) sign(w_i1) (0 when
+// S = 1), both mapped from [-1, 1] to [n1, n2] (w *= (n2 - n1) / 2, b = b (n2 - n1) / 2 +
+// (n1 + n2) / 2), then from the inputs' ranges [lo_j, hi_j] to [-1, 1] (calcnw: x_j = 2 /
+// (hi_j - lo_j), y_j = 1 - hi_j x_j, b += W y, W(:, j) *= x_j; identity for [-1, 1]).
+double MatlabSign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+struct ActiveRegion {
+  double low, high;
+};
+// The transfer function's active input region; nullopt when it is not finite (MATLAB: rands).
+std::optional<ActiveRegion> MatlabActiveRegion(Activation a) {
+  switch (a) {
+    case Activation::kTanh: return ActiveRegion{-2.0, 2.0};      // tansig
+    case Activation::kLogistic: return ActiveRegion{-4.0, 4.0};  // logsig
+    // elliotsig: not in the parity notes; tansig's region (same output range and shape).
+    case Activation::kElliott: return ActiveRegion{-2.0, 2.0};
+    case Activation::kLinear:
+    case Activation::kRelu: return std::nullopt;  // purelin, poslin: infinite active region
+  }
+  return std::nullopt;
+}
+// Output range of a layer feeding the next one, as calcnw's input range: [-1, 1] for tansig
+// and elliotsig, [0, 1] for logsig, and [0, 1] for the unbounded ones (calcnw replaces a
+// non-finite range by [0, 1]).
+ActiveRegion FeedRange(Activation a) {
+  switch (a) {
+    case Activation::kTanh:
+    case Activation::kElliott: return {-1.0, 1.0};
+    case Activation::kLogistic:
+    case Activation::kLinear:
+    case Activation::kRelu: return {0.0, 1.0};
+  }
+  return {-1.0, 1.0};
+}
+
+void NguyenWidrowMatlabLayer(std::mt19937_64& rng, const LayerLayout& layer,
+                             const std::vector<ActiveRegion>& input_ranges,
+                             const ActiveRegion& region, double* parameters) {
+  const int s = layer.rows;
+  const int r = layer.fan_in + layer.shortcut_columns;
+  // W (fan_in columns), then the bias column, then S (shortcut columns): gather W and S into one
+  // s x r matrix, as MATLAB's layer sees all its input weights.
+  Matrix w(s, r);
+  const double magnitude = 0.7 * std::pow(static_cast<double>(s), 1.0 / static_cast<double>(r));
+  for (int j = 0; j < s; ++j) {
+    double norm = 0.0;
+    do {
+      for (int i = 0; i < r; ++i) w(j, i) = StandardNormal(rng);
+      norm = w.row(j).norm();
+    } while (norm < 1e-12);
+    w.row(j) *= magnitude / norm;
+  }
+  Vector b(s);
+  for (int j = 0; j < s; ++j) {
+    const double spread = s == 1 ? 0.0 : -1.0 + 2.0 * static_cast<double>(j) / (s - 1);
+    b(j) = magnitude * spread * MatlabSign(w(j, 0));
+  }
+  const double half_width = 0.5 * (region.high - region.low);
+  const double centre = 0.5 * (region.high + region.low);
+  w *= half_width;
+  b = half_width * b + Vector::Constant(s, centre);
+  for (int i = 0; i < r; ++i) {
+    const ActiveRegion& in = input_ranges[static_cast<std::size_t>(i)];
+    const double scale = 2.0 / (in.high - in.low);
+    const double shift = 1.0 - in.high * scale;
+    b += w.col(i) * shift;
+    w.col(i) *= scale;
+  }
+  Eigen::Map<Matrix>(parameters + layer.offset, s, layer.fan_in) = w.leftCols(layer.fan_in);
+  Eigen::Map<Vector>(parameters + layer.bias_offset(), s) = b;
+  Eigen::Map<Matrix>(parameters + layer.shortcut_offset(), s, layer.shortcut_columns) =
+      w.rightCols(layer.shortcut_columns);
 }
 
 }  // namespace
@@ -144,6 +223,7 @@ std::vector<LayerLayout> ComputeLayout(const NetworkSpec& spec) {
 std::string_view ToString(Initialization initialization) {
   switch (initialization) {
     case Initialization::kNguyenWidrow: return "nguyen-widrow";
+    case Initialization::kNguyenWidrowMatlab: return "nguyen-widrow-matlab";
     case Initialization::kGlorot: return "glorot";
     case Initialization::kUniform: return "uniform";
   }
@@ -154,6 +234,7 @@ std::optional<Initialization> InitializationFromString(std::string_view name) {
   if (name == "nguyen-widrow" || name == "initnw" || name == "nw") {
     return Initialization::kNguyenWidrow;
   }
+  if (name == "nguyen-widrow-matlab") return Initialization::kNguyenWidrowMatlab;
   if (name == "glorot" || name == "xavier") return Initialization::kGlorot;
   if (name == "uniform") return Initialization::kUniform;
   return std::nullopt;
@@ -192,6 +273,23 @@ void InitializeParameters(const NetworkSpec& spec, const InitializationOptions& 
         const double shortcut_limit = std::sqrt(6.0 / (layer.shortcut_columns + layer.rows));
         FillUniform(rng, shortcut_limit, p + layer.shortcut_offset(),
                     Eigen::Index{layer.rows} * layer.shortcut_columns);
+        break;
+      }
+      case Initialization::kNguyenWidrowMatlab: {
+        const std::optional<ActiveRegion> region = MatlabActiveRegion(layer.activation);
+        if (!region) {  // MATLAB initnw: rands, uniform in [-1, 1], for every weight and bias
+          FillUniform(rng, 1.0, p + layer.offset, layer.size());
+          break;
+        }
+        // Inputs of layer 0 (and the shortcut inputs) are mapminmax-scaled: [-1, 1].
+        std::vector<ActiveRegion> ranges(
+            static_cast<std::size_t>(layer.fan_in + layer.shortcut_columns),
+            ActiveRegion{-1.0, 1.0});
+        if (&layer != &layout.front()) {
+          const ActiveRegion feed = FeedRange((&layer - 1)->activation);
+          std::fill(ranges.begin(), ranges.begin() + layer.fan_in, feed);
+        }
+        NguyenWidrowMatlabLayer(rng, layer, ranges, *region, p);
         break;
       }
       case Initialization::kNguyenWidrow:

@@ -1,6 +1,8 @@
 #include "propsense/train/network.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -194,6 +196,105 @@ TEST(Initialization, NamesRoundTrip) {
   }
   EXPECT_EQ(InitializationFromString("initnw"), Initialization::kNguyenWidrow);
   EXPECT_FALSE(InitializationFromString("he").has_value());
+}
+
+// --- MATLAB's initnw (kNguyenWidrowMatlab) ---------------------------------------------------------
+
+InitializationOptions MatlabInit(std::uint64_t seed) {
+  InitializationOptions init;
+  init.method = Initialization::kNguyenWidrowMatlab;
+  init.seed = seed;
+  return init;
+}
+
+// The Nguyen-Widrow pattern mapped to the active region [-h, h]: rows of norm h 0.7 S^(1/R), biases
+// h 0.7 S^(1/R) linspace(-1, 1, S) sign(w_i1).
+void ExpectMatlabPattern(const Matrix& w, const Vector& b, double half_width, int fan_in,
+                         const std::string& label) {
+  const auto s = static_cast<double>(w.rows());
+  const double magnitude = half_width * 0.7 * std::pow(s, 1.0 / fan_in);
+  for (Eigen::Index j = 0; j < w.rows(); ++j) {
+    EXPECT_NEAR(w.row(j).norm(), magnitude, 1e-12 * magnitude) << label << " neuron " << j;
+    const double spread = w.rows() == 1 ? 0.0 : -1.0 + 2.0 * static_cast<double>(j) / (s - 1);
+    const double sign = w(j, 0) > 0 ? 1.0 : (w(j, 0) < 0 ? -1.0 : 0.0);
+    EXPECT_NEAR(b(j), magnitude * spread * sign, 1e-12 * magnitude) << label << " neuron " << j;
+  }
+}
+
+TEST(Network, MatlabNguyenWidrowScalesToTheActiveRegion) {
+  for (const auto& [activation, half_width] :
+       {std::pair{Activation::kTanh, 2.0}, std::pair{Activation::kLogistic, 4.0}}) {
+    for (const auto& [inputs, hidden] : {std::pair{2, 5}, std::pair{3, 20}, std::pair{1, 1}}) {
+      NetworkSpec spec = Spec(inputs, {hidden}, 1);
+      spec.hidden_activations = {activation};
+      Network net(spec);
+      net.Initialize(MatlabInit(7));
+      ExpectMatlabPattern(net.weights(0), net.bias(0), half_width, inputs,
+                          std::string(ToString(activation)) + " " + std::to_string(inputs) + "-" +
+                              std::to_string(hidden));
+    }
+  }
+}
+
+// A tansig layer fed by a logsig layer sees inputs in [0, 1]: calcnw maps them to [-1, 1], so
+// W = 2 W' and b = b' - W' 1 with (W', b') the pattern above.
+TEST(Network, MatlabNguyenWidrowRescalesForALogsigLayersOutputRange) {
+  NetworkSpec spec = Spec(2, {4, 6}, 1);
+  spec.hidden_activations = {Activation::kLogistic, Activation::kTanh};
+  Network net(spec);
+  net.Initialize(MatlabInit(3));
+  ExpectMatlabPattern(net.weights(0), net.bias(0), 4.0, 2, "first (logsig) layer");
+  const Matrix w_before = 0.5 * Matrix(net.weights(1));
+  const Vector b_before = Vector(net.bias(1)) + w_before.rowwise().sum();
+  ExpectMatlabPattern(w_before, b_before, 2.0, 4, "second (tansig) layer");
+}
+
+// A tansig output layer with shortcuts sees fan_in + num_inputs inputs, all in [-1, 1].
+TEST(Network, MatlabNguyenWidrowCountsShortcutInputsOfABoundedOutputLayer) {
+  NetworkSpec spec = Spec(2, {3}, 2, true);
+  spec.output_activation = Activation::kTanh;
+  Network net(spec);
+  net.Initialize(MatlabInit(5));
+  Matrix all(2, 5);
+  all << Matrix(net.weights(1)), Matrix(net.shortcut_weights());
+  ExpectMatlabPattern(all, net.bias(1), 2.0, 5, "output layer");
+}
+
+// purelin and poslin layers get rands: weights, biases and shortcuts uniform in [-1, 1].
+TEST(Network, MatlabNguyenWidrowGivesUnboundedLayersRands) {
+  NetworkSpec spec = Spec(2, {30}, 3, true);
+  spec.hidden_activations = {Activation::kRelu};
+  double largest = 0.0, sum = 0.0;
+  int count = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Network net(spec);
+    net.Initialize(MatlabInit(seed));
+    largest = std::max(largest, net.parameters().cwiseAbs().maxCoeff());
+    sum += net.parameters().sum();
+    count += static_cast<int>(net.parameters().size());
+  }
+  // 10 x 189 draws uniform on [-1, 1]: all inside, the largest above 0.99 (probability
+  // 1 - 0.99^1890), mean 0 within about 5 standard errors (0.577 / sqrt(1890) = 0.013).
+  EXPECT_LE(largest, 1.0);
+  EXPECT_GT(largest, 0.99);
+  EXPECT_NEAR(sum / count, 0.0, 0.07);
+}
+
+TEST(Network, MatlabNguyenWidrowIsDeterministicAndLeavesThePapersVersionAlone) {
+  const NetworkSpec spec = Spec(3, {7, 4}, 2, true);
+  Network a(spec), b(spec), c(spec), paper(spec);
+  a.Initialize(MatlabInit(11));
+  b.Initialize(MatlabInit(11));
+  c.Initialize(MatlabInit(12));
+  paper.Initialize({Initialization::kNguyenWidrow, 0.5, 11});
+  EXPECT_EQ(a.parameters(), b.parameters());
+  EXPECT_NE(a.parameters(), c.parameters());
+  // The first layer is the same draw in both (same directions), twice as long here.
+  EXPECT_LE((Matrix(a.weights(0)) - 2.0 * Matrix(paper.weights(0))).cwiseAbs().maxCoeff(),
+            1e-14);
+  EXPECT_EQ(ToString(Initialization::kNguyenWidrowMatlab), "nguyen-widrow-matlab");
+  EXPECT_EQ(InitializationFromString("nguyen-widrow-matlab"), Initialization::kNguyenWidrowMatlab);
+  EXPECT_EQ(InitializationFromString("nguyen-widrow"), Initialization::kNguyenWidrow);
 }
 
 }  // namespace

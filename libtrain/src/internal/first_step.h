@@ -50,4 +50,35 @@ inline LineSearchResult SearchAlongDirection(LineSearchType type, const LineSear
   return found;
 }
 
+// The MATLAB form of SearchAlongDirection: the trainer keeps one LineSearchState for the run
+// (LineSearchState::Start(options) before the first epoch) and, before calling this each epoch,
+// calls state->Restart(cost) at the first epoch (and, for trainbfg, after a step a <= tol) or
+// state->Advance(cost) otherwise; the search reads delta, tol and ch_perf from *state and leaves
+// MATLAB's updated delta and tol there. Evaluation counts and the step-0 stop as above, unless
+// stop_on_zero_step is false (the parity reference's trainbfg restarts from H = I after a step
+// a <= tol instead of stopping). x_new is x + a d even when srchgol measured a from a moved
+// origin (as MATLAB's trainers apply it).
+inline LineSearchResult SearchAlongDirectionMatlab(LineSearchType type,
+                                                   const LineSearchOptions& options,
+                                                   DifferentiableFunction& f, const Vector& x,
+                                                   const Vector& direction, double cost,
+                                                   const Vector& gradient, LineSearchState* state,
+                                                   EpochMonitor& monitor, Vector* x_new,
+                                                   Vector* gradient_new,
+                                                   bool stop_on_zero_step = true) {
+  const LineSearchResult found =
+      LineSearch(type, options, f, x, direction, cost, gradient, state, x_new, gradient_new);
+  monitor.CountCostEvaluations(found.num_cost_evaluations);
+  monitor.CountGradientEvaluations(found.num_gradient_evaluations);
+  if (found.step == 0.0 && (stop_on_zero_step || found.num_non_finite > 0)) {
+    if (found.num_non_finite > 0) {
+      monitor.Stop(StopReason::kNonFiniteCost,
+                   "Line search met only non-finite costs; returning the last good iterate.");
+    } else {
+      monitor.Stop(StopReason::kMinStep);
+    }
+  }
+  return found;
+}
+
 }  // namespace propsense::train::internal

@@ -546,12 +546,9 @@ TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
 // (n2 - n1) / 2, plus (n1 + n2) / 2 on the biases; tansig's region is [-2, 2], logsig's [-4, 4].
 // A purelin layer has no finite active region and gets rands: weights and biases uniform in
 // [-1, 1].
+// libtrain's Initialization::kNguyenWidrowMatlab is this; kNguyenWidrow stays the paper's
+// 0.7 S^(1/R) without the active-region mapping.
 TEST(MatlabParity, InitnwHiddenLayerFollowsCalcnw) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: calcnw maps the Nguyen-Widrow weights and biases to the "
-         "transfer function's active region (tansig [-2, 2]: x 2, logsig [-4, 4]: x 4): for "
-         "tansig, S = 5, R = 2, |w_i| = 1.4 S^(1/R) = 3.1305 and biases 3.1305 linspace(-1, 1, "
-         "S) sign(w_i1); libtrain uses the paper's 0.7 S^(1/R) = 1.5652 for both";
   for (const auto& [activation, half_width] :
        {std::pair{Activation::kTanh, 2.0}, std::pair{Activation::kLogistic, 4.0}}) {
     NetworkSpec spec;
@@ -561,6 +558,7 @@ TEST(MatlabParity, InitnwHiddenLayerFollowsCalcnw) {
     spec.num_outputs = 1;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       InitializationOptions init;
+      init.method = Initialization::kNguyenWidrowMatlab;
       init.seed = seed;
       Network net(spec);
       net.Initialize(init);
@@ -579,10 +577,6 @@ TEST(MatlabParity, InitnwHiddenLayerFollowsCalcnw) {
 }
 
 TEST(MatlabParity, InitnwPurelinOutputLayerUsesRands) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: initnw gives a layer whose transfer function has no "
-         "finite active region (purelin) rands weights and biases, uniform in [-1, 1]; "
-         "libtrain draws them in [-0.5, 0.5] (largest of 1860 draws 0.49972)";
   NetworkSpec spec;
   spec.num_inputs = 2;
   spec.hidden_sizes = {30};
@@ -590,6 +584,7 @@ TEST(MatlabParity, InitnwPurelinOutputLayerUsesRands) {
   double largest = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     InitializationOptions init;
+    init.method = Initialization::kNguyenWidrowMatlab;
     init.seed = seed;
     Network net(spec);
     net.Initialize(init);

@@ -57,9 +57,10 @@ struct LayerLayout {
 // Layouts of all weight layers of a valid spec, in order.
 std::vector<LayerLayout> ComputeLayout(const NetworkSpec& spec);
 
-enum class Initialization { kNguyenWidrow, kGlorot, kUniform };
+enum class Initialization { kNguyenWidrow, kGlorot, kUniform, kNguyenWidrowMatlab };
 std::string_view ToString(Initialization initialization);
-std::optional<Initialization> InitializationFromString(std::string_view name);  // "nguyen-widrow" "glorot" "uniform"
+// "nguyen-widrow" (also "initnw", "nw") "glorot" (also "xavier") "uniform" "nguyen-widrow-matlab"
+std::optional<Initialization> InitializationFromString(std::string_view name);
 
 struct InitializationOptions {
   Initialization method = Initialization::kNguyenWidrow;  // MATLAB initnw
@@ -76,6 +77,15 @@ struct InitializationOptions {
 //    linear or ReLU output, and shortcut weights, get uniform values in [-0.5, 0.5].
 //  kGlorot (Glorot & Bengio 2010, eq. 16): W ~ U[-sqrt(6/(fan_in+fan_out)), +...], biases 0.
 //  kUniform (Proben1, Prechelt 1994): every weight, bias and shortcut in [-r, r].
+//  kNguyenWidrowMatlab (MATLAB R2012b initnw/calcnw): a layer whose transfer function has a
+//    finite active input region [n1, n2] (tansig [-2, 2], logsig [-4, 4], elliotsig taken as
+//    tansig's) gets kNguyenWidrow's rows and biases with beta = 0.7 S^(1/R) (R counting the
+//    shortcut inputs of the output layer), mapped to that region: weights times (n2 - n1) / 2,
+//    biases times (n2 - n1) / 2 plus (n1 + n2) / 2 (so tansig rows have norm 1.4 S^(1/R)), then
+//    rescaled for inputs whose range is not [-1, 1] (a logsig layer's [0, 1]; an unbounded
+//    layer's range is taken as [0, 1], as calcnw does for a non-finite range). Layers without a
+//    finite active region (purelin, poslin) get MATLAB's rands: every weight, bias and shortcut
+//    uniform in [-1, 1]. Network inputs are assumed in [-1, 1] (mapminmax).
 
 // A feed-forward network. Inputs and outputs here are already scaled (the scalers live in the model).
 class Network {
