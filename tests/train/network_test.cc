@@ -198,7 +198,7 @@ TEST(Initialization, NamesRoundTrip) {
   EXPECT_FALSE(InitializationFromString("he").has_value());
 }
 
-// --- MATLAB's initnw (kNguyenWidrowMatlab) ---------------------------------------------------------
+// --- MATLAB's initnw (kNguyenWidrowMatlab) -----------------------------------------------------
 
 InitializationOptions MatlabInit(std::uint64_t seed) {
   InitializationOptions init;

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -632,6 +633,13 @@ inline double RunSearch(Search s, const Problem& f, const Vec& x, const Vec& d, 
   return 0.0;
 }
 
+// The search a trainer below calls: RunSearch unless a test substitutes another implementation
+// with the same inputs and outputs (x, d, g, perf, dperf, delta, tol, ch_perf -> a), to check
+// that a line search dropped into these trainers gives their trajectories.
+using SearchFunction = std::function<double(Search, const Vec& x, const Vec& d, Vec* g,
+                                            double* perf, double dperf, double* delta,
+                                            double* tol, double ch_perf)>;
+
 // ---------------------------------------------------------------------------------------------
 // traincgf / traincgp / traincgb (Scales 1985 p. 78; Powell 1977; training-reference §2c). The
 // direction is normalised to unit length before the search (the unnormalised one is kept for
@@ -641,7 +649,7 @@ inline double RunSearch(Search s, const Problem& f, const Vec& x, const Vec& d, 
 enum class CgUpdate { kFletcherReeves, kPolakRibiere, kPowellBeale };
 
 inline Trajectory TrainCg(const TinyProblem& f, Vec x, int epochs, CgUpdate update, Search search,
-                          const LineParams& q = {}) {
+                          const LineParams& q = {}, const SearchFunction& searcher = nullptr) {
   Trajectory tr;
   const auto n = x.size();
   double perf = f.Perf(x);
@@ -704,7 +712,9 @@ inline Trajectory TrainCg(const TinyProblem& f, Vec x, int epochs, CgUpdate upda
       }
     }
     const double dperf = g.dot(d);
-    const double a = RunSearch(search, f, x, d, &g, &perf, dperf, &delta, &tol, ch_perf, q);
+    const double a =
+        searcher ? searcher(search, x, d, &g, &perf, dperf, &delta, &tol, ch_perf)
+                 : RunSearch(search, f, x, d, &g, &perf, dperf, &delta, &tol, ch_perf, q);
     x += a * d;
     tr.Add(x, perf);
   }
@@ -728,7 +738,7 @@ inline int MatlabRank(const Mat& h) {  // rank() with MATLAB's default tolerance
 }
 
 inline Trajectory TrainBfg(const TinyProblem& f, Vec x, int epochs, Search search,
-                           const LineParams& q = {}) {
+                           const LineParams& q = {}, const SearchFunction& searcher = nullptr) {
   Trajectory tr;
   const auto n = x.size();
   double perf = f.Perf(x);
@@ -759,7 +769,8 @@ inline Trajectory TrainBfg(const TinyProblem& f, Vec x, int epochs, Search searc
       }
       g_old = g;
     }
-    a = RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
+    a = searcher ? searcher(search, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf)
+                 : RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
     step = a * d;
     x += step;
     tr.Add(x, perf);
@@ -770,7 +781,7 @@ inline Trajectory TrainBfg(const TinyProblem& f, Vec x, int epochs, Search searc
 // trainoss (Battiti 1992): d = -g + A s + B y with B = s.g / s.y, A = -(1 + y.y / s.y) B +
 // y.g / s.y; restart when rem(epoch, N) == 0 or s.y == 0 or g.d > 0.
 inline Trajectory TrainOss(const TinyProblem& f, Vec x, int epochs, Search search,
-                           const LineParams& q = {}) {
+                           const LineParams& q = {}, const SearchFunction& searcher = nullptr) {
   Trajectory tr;
   const auto n = x.size();
   double perf = f.Perf(x);
@@ -793,7 +804,9 @@ inline Trajectory TrainOss(const TinyProblem& f, Vec x, int epochs, Search searc
       }
       if (g.dot(d) > 0) d = -g;
     }
-    const double a = RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
+    const double a =
+        searcher ? searcher(search, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf)
+                 : RunSearch(search, f, x, d, &g, &perf, g.dot(d), &delta, &tol, ch_perf, q);
     step = a * d;
     x += step;
     tr.Add(x, perf);

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "propsense/train/line_search.h"
 #include "propsense/train/minimizer.h"
 #include "propsense/train/network.h"
 #include "propsense/train/network_objective.h"
@@ -414,6 +415,89 @@ TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
   ExpectParity(fixture, options,
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
                                parity::CgUpdate::kFletcherReeves, parity::Search::kCha2002));
+}
+
+// --- libtrain's MATLAB line searches inside the reference trainers --------------------------------
+
+// The reference trainers' direction logic with libtrain's stateful LineSearch (on libtrain's
+// objective) in place of the reference searches: the trajectory must be the reference's. This is
+// what each trainer gets once it carries a LineSearchState (delta, tol, ch_perf) and calls the
+// stateful overload; the trainers' own departures are what the skipped tests above still name.
+parity::SearchFunction LibtrainSearch(NetworkObjective* objective,
+                                      LineSearchOptions::MatlabRelease release) {
+  return [objective, release](parity::Search search, const Vector& x, const Vector& d, Vector* g,
+                              double* perf, double, double* delta, double* tol, double ch_perf) {
+    LineSearchType type = LineSearchType::kCharalambous;
+    if (search == parity::Search::kBac) type = LineSearchType::kBacktracking;
+    if (search == parity::Search::kGol) type = LineSearchType::kGoldenSection;
+    if (search == parity::Search::kBre) type = LineSearchType::kBrent;
+    LineSearchOptions options;
+    options.matlab_release = release;
+    LineSearchState state = LineSearchState::Start(options);
+    state.delta = *delta;
+    state.tolerance = *tol;
+    state.cost_change = ch_perf;
+    Vector x_new, g_new;
+    const LineSearchResult found =
+        LineSearch(type, options, *objective, x, d, *perf, *g, &state, &x_new, &g_new);
+    *delta = state.delta;
+    *tol = state.tolerance;
+    *perf = found.cost;
+    *g = g_new;
+    return found.step;
+  };
+}
+
+void ExpectSameTrajectory(const Trajectory& got, const Trajectory& want, const std::string& label) {
+  ASSERT_EQ(got.perf.size(), want.perf.size()) << label;
+  for (std::size_t k = 0; k < want.perf.size(); ++k) {
+    EXPECT_NEAR(got.perf[k], want.perf[k], kPerfTolerance * std::abs(want.perf[k]))
+        << label << " performance at epoch " << k;
+    const double scale = std::max(1.0, want.x[k].lpNorm<Eigen::Infinity>());
+    EXPECT_LE((got.x[k] - want.x[k]).lpNorm<Eigen::Infinity>(), kWeightTolerance * scale)
+        << label << " weights after " << k << " epochs";
+  }
+}
+
+TEST(MatlabParityLineSearch, LibtrainSearchesGiveTheReferenceTrainersTrajectories) {
+  using R = LineSearchOptions::MatlabRelease;
+  for (const Fixture& fixture : {Fixture(1, 2), Fixture(2, 3)}) {
+    const auto& f = fixture.reference;
+    NetworkObjective objective(fixture.spec, f.p, f.t);
+    const auto r2012b = LibtrainSearch(&objective, R::kR2012b);
+    const auto nnt4 = LibtrainSearch(&objective, R::kNnt4);
+    const parity::LineParams q;
+    struct CgCase {
+      parity::CgUpdate update;
+      parity::Search search;
+      const parity::SearchFunction* searcher;
+      const char* name;
+    };
+    for (const CgCase& c : {CgCase{parity::CgUpdate::kFletcherReeves, parity::Search::kCha,
+                                   &r2012b, "traincgf/srchcha"},
+                            CgCase{parity::CgUpdate::kPolakRibiere, parity::Search::kCha,
+                                   &r2012b, "traincgp/srchcha"},
+                            CgCase{parity::CgUpdate::kPowellBeale, parity::Search::kCha, &r2012b,
+                                   "traincgb/srchcha"},
+                            CgCase{parity::CgUpdate::kPolakRibiere, parity::Search::kGol,
+                                   &r2012b, "traincgp/srchgol"},
+                            CgCase{parity::CgUpdate::kPolakRibiere, parity::Search::kBre,
+                                   &r2012b, "traincgp/srchbre"},
+                            CgCase{parity::CgUpdate::kPolakRibiere, parity::Search::kBac,
+                                   &r2012b, "traincgp/srchbac"},
+                            CgCase{parity::CgUpdate::kFletcherReeves, parity::Search::kCha2002,
+                                   &nnt4, "traincgf/srchcha NNT 4"}}) {
+      ExpectSameTrajectory(
+          parity::TrainCg(f, fixture.x0, kEpochs, c.update, c.search, q, *c.searcher),
+          parity::TrainCg(f, fixture.x0, kEpochs, c.update, c.search), c.name);
+    }
+    ExpectSameTrajectory(
+        parity::TrainBfg(f, fixture.x0, kEpochs, parity::Search::kBac, q, r2012b),
+        parity::TrainBfg(f, fixture.x0, kEpochs, parity::Search::kBac), "trainbfg/srchbac");
+    ExpectSameTrajectory(
+        parity::TrainOss(f, fixture.x0, kEpochs, parity::Search::kBac, q, r2012b),
+        parity::TrainOss(f, fixture.x0, kEpochs, parity::Search::kBac), "trainoss/srchbac");
+  }
 }
 
 // --- quasi-Newton with srchbac (their default) ---------------------------------------------------
