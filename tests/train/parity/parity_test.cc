@@ -303,16 +303,14 @@ TEST(MatlabParity, TrainscgFirstEpochs) {
 
 TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: traincgf/traincgp search along the unit direction d/|d| "
-         "(the unnormalised d kept for the next update), restart when g.d/|d| >= -0.001 |g|, "
-         "and call srchcha with the carried delta and tol (delta = max(a, 0.01), tol = "
-         "delta/20) and ch_perf = perf at epoch 0, so the first trial is max(delta, |2 "
-         "ch_perf/dperf|) = 2 perf/|g| = 1.1121; srchcha scales the step by 3 while the slope "
-         "at b is negative and interpolates (cubic, kept in [0.1, 0.9] of [a, b]) once it is "
-         "positive. libtrain searches the unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) "
-         "with dE_prev = 0 at epoch 0 (first trial 0.01), a fixed tol, a "
-         "bracketing-by-doubling srchcha, and restarts only when g.d >= 0; split at epoch 1: "
-         "perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
+         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
+         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
+         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
+         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
+         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
+         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientFletcherReeves),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -321,16 +319,14 @@ TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
 
 TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: traincgf/traincgp search along the unit direction d/|d| "
-         "(the unnormalised d kept for the next update), restart when g.d/|d| >= -0.001 |g|, "
-         "and call srchcha with the carried delta and tol (delta = max(a, 0.01), tol = "
-         "delta/20) and ch_perf = perf at epoch 0, so the first trial is max(delta, |2 "
-         "ch_perf/dperf|) = 2 perf/|g| = 1.1121; srchcha scales the step by 3 while the slope "
-         "at b is negative and interpolates (cubic, kept in [0.1, 0.9] of [a, b]) once it is "
-         "positive. libtrain searches the unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) "
-         "with dE_prev = 0 at epoch 0 (first trial 0.01), a fixed tol, a "
-         "bracketing-by-doubling srchcha, and restarts only when g.d >= 0; split at epoch 1: "
-         "perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
+         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
+         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
+         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
+         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
+         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
+         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPolakRibiere),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -339,12 +335,12 @@ TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
 
 TEST(MatlabParity, TraincgbSrchchaFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: traincgb's srchcha first trial max(delta, |2 "
-         "ch_perf/dperf|) with ch_perf = perf at epoch 0 (libtrain: 0.01) and carried "
-         "delta/tol (see traincgf); besides, with the first direction taken as the restart "
-         "pair, libtrain's epoch-1 direction -g + Z1 d + Z2 d_t counts d_0 twice where "
-         "MATLAB's Z2 is 0 until a Powell restart sets t; split at epoch 1: perf "
-         "0.24302728424987358 vs MATLAB 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
+         "LineSearchState and call SearchAlongDirectionMatlab (see traincgf); besides, with the "
+         "first direction taken as the restart pair, its epoch-1 direction -g + Z1 d + Z2 d_t "
+         "counts d_0 twice where MATLAB's Z2 is 0 until a Powell restart sets t; split at epoch 1: "
+         "perf 0.24302728424987358 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPowellBeale),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -361,12 +357,12 @@ MinimizerOptions CgpWith(LineSearchType type) {
 
 TEST(MatlabParity, SrchgolUnderTraincgp) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: srchgol starts at b = max(delta, |2 ch_perf/dperf|) "
-         "(carried delta; 2 perf/|g| = 1.1121 at epoch 0), probes -tol d, doubles to bmax, "
-         "then golden-sections while (b - a) > tol and sufficient decrease fails, carrying "
-         "delta and tol; libtrain's golden section starts from 0.01 and reduces to a fixed "
-         "tol; plus the traincgp direction departures; split at epoch 1: perf "
-         "0.21722880981364301 vs MATLAB 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
+         "state and call SearchAlongDirectionMatlab with kGoldenSection (first trial max(delta, |2 "
+         "ch_perf/dperf|), the -tol d probe, carried delta and tol are in the search), plus the "
+         "traincgp direction departures; split at epoch 1: perf 0.21722880981364301 vs MATLAB "
+         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kGoldenSection),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -375,12 +371,11 @@ TEST(MatlabParity, SrchgolUnderTraincgp) {
 
 TEST(MatlabParity, SrchbreUnderTraincgp) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: srchbre starts at b = max(delta, |2 ch_perf/dperf|) "
-         "(carried delta), and reduces with MATLAB's Brent variant (golden interior point "
-         "while perf(v) >= perf(b); b moved in when perf(a) < perf(u)), carrying delta and "
-         "tol; libtrain runs Brent's localmin from 0.01 to a fixed tol; plus the traincgp "
-         "direction departures; split at epoch 1: perf 0.21722877391112849 vs MATLAB "
-         "0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
+         "state and call SearchAlongDirectionMatlab with kBrent (MATLAB's Brent variant and "
+         "carried delta and tol are in the search), plus the traincgp direction departures; split "
+         "at epoch 1: perf 0.21722877391112849 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBrent),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -389,10 +384,12 @@ TEST(MatlabParity, SrchbreUnderTraincgp) {
 
 TEST(MatlabParity, SrchbacUnderTraincgp) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: srchbac's first trial is lambda = max(1, |2 "
-         "ch_perf/dperf|) whatever delta the trainer passes (1.1121 at epoch 0); libtrain "
-         "gives it the CG first step max(0.01, ...) = 0.01; plus the traincgp direction "
-         "departures; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
+         "state and call SearchAlongDirectionMatlab with kBacktracking (first trial max(1, |2 "
+         "ch_perf/dperf|) is in the search; today the CG first step 0.01 is passed), plus the "
+         "traincgp direction departures; split at epoch 1: perf 0.22353627156833494 vs MATLAB "
+         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBacktracking),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -403,11 +400,12 @@ TEST(MatlabParity, SrchbacUnderTraincgp) {
 // minimum-step guard, tol only ever decreased).
 TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
   GTEST_SKIP()
-      << "departs from MATLAB NNT 4 (2002): the preset changes only epochs/max_fail/min_grad; "
-         "NNT 4's traincgf normalises d, restarts when g.d/|d| >= -0.001|g|, and its srchcha "
-         "starts at max(delta, -2 ch_perf/dperf) (ch_perf = perf at epoch 0) and only ever "
-         "decreases tol; libtrain runs its R2012b-claimed CG (see traincgf); split at epoch 1: "
-         "perf 0.22353627156833494 vs NNT 4 0.21733552021801053";
+      << "line search ready (LineSearch with LineSearchState and "
+         "line_search_options.matlab_release = kNnt4: no abs() on -2 ch_perf/dperf, tol only "
+         "decreased; MatlabParityLineSearch reproduces this trajectory with it); needs the 2002 "
+         "preset (minimizer.cc) to set matlab_release = kNnt4 and conjugate_gradient.cc to carry "
+         "the state as for traincgf (normalised d, restart when g.d/|d| >= -0.001|g|); split at "
+         "epoch 1: perf 0.22353627156833494 vs NNT 4 0.21733552021801053";
   const Fixture fixture = Small();
   MinimizerOptions options = MatlabLegacy2002Options(Algorithm::kConjugateGradientFletcherReeves);
   options.stopping.min_gradient = 0.0;
@@ -448,7 +446,8 @@ parity::SearchFunction LibtrainSearch(NetworkObjective* objective,
   };
 }
 
-void ExpectSameTrajectory(const Trajectory& got, const Trajectory& want, const std::string& label) {
+void ExpectSameTrajectory(const Trajectory& got, const Trajectory& want,
+                          const std::string& label) {
   ASSERT_EQ(got.perf.size(), want.perf.size()) << label;
   for (std::size_t k = 0; k < want.perf.size(); ++k) {
     EXPECT_NEAR(got.perf[k], want.perf[k], kPerfTolerance * std::abs(want.perf[k]))
@@ -504,13 +503,15 @@ TEST(MatlabParityLineSearch, LibtrainSearchesGiveTheReferenceTrainersTrajectorie
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainbfg calls srchbac, whose first trial is max(1, "
-         "|2 ch_perf/dperf|) with ch_perf the last epoch's change (perf at epoch 0 and after a "
-         "reset); libtrain always starts quasi-Newton searches at 1 (equal at epoch 0 here, where "
-         "2 perf/|g|^2 = 0.30 < 1); MATLAB also restarts from H = I when a step a <= tol, adds "
-         "each H term only when its denominator is non-zero and keeps H when rank deficient, "
-         "where libtrain skips the inverse update when s.y <= 1e-12 |s||y|; split at epoch 2: "
-         "perf 0.36913662730144192 vs MATLAB 0.23105313643909986";
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs bfgs.cc to carry a LineSearchState "
+         "(Start; Restart(perf) at epoch 0 and whenever the last step a <= state.tolerance, which "
+         "also resets H = I and d = -g; Advance(perf) otherwise) and call "
+         "SearchAlongDirectionMatlab with kBacktracking and stop_on_zero_step = false; today "
+         "quasi-Newton searches always start at 1 (equal at epoch 0 here, where 2 perf/|g|^2 = "
+         "0.30 < 1); MATLAB also adds each H term only when its denominator is non-zero and keeps "
+         "H when rank deficient, where libtrain skips the inverse update when s.y <= 1e-12 |s||y|; "
+         "split at epoch 2: perf 0.36913662730144192 vs MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBfgs),
                parity::TrainBfg(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
@@ -518,9 +519,11 @@ TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
 
 TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainoss calls srchbac whose first trial is max(1, |2 "
-         "ch_perf/dperf|) (libtrain: always 1); also MATLAB restarts on s.y == 0 and on g.d > "
-         "0 (libtrain: s.y <= 0, g.d >= 0); split at epoch 2: perf 0.36913662730144281 vs "
+      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
+         "which reproduces this trajectory with it); needs one_step_secant.cc to carry a "
+         "LineSearchState (Restart at epoch 0, Advance after) and call SearchAlongDirectionMatlab "
+         "with kBacktracking (today: first trial always 1); also MATLAB restarts on s.y == 0 and "
+         "on g.d > 0 (libtrain: s.y <= 0, g.d >= 0); split at epoch 2: perf 0.36913662730144281 vs "
          "MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kOneStepSecant),
@@ -611,9 +614,10 @@ TEST(MatlabParity, TrainbrLegacy2002PresetKeepsTheStartJacobian) {
 
 TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
   GTEST_SKIP()
-      << "departs from MATLAB R2012b: the trainscg restart phase (rem(epoch, N) == 0, 0-based) "
-         "and the traincgp/srchcha departures above, on a 2-3-1 network; trainscg splits at "
-         "epoch 2: perf 0.14172325746820671 vs MATLAB 0.14383794060627564";
+      << "departs from MATLAB R2012b: the trainscg restart phase (rem(epoch, N) == 0, 0-based) and "
+         "the traincgp departures above (its line search is ready: LineSearch with "
+         "LineSearchState; needs conjugate_gradient.cc to carry the state), on a 2-3-1 network; "
+         "trainscg splits at epoch 2: perf 0.14172325746820671 vs MATLAB 0.14383794060627564";
   const Fixture fixture(2, 3);
   ExpectParity(fixture, Options(Algorithm::kScaledConjugateGradient),
                parity::TrainScg(fixture.reference, fixture.x0, kEpochs));
