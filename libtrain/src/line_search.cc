@@ -464,8 +464,8 @@ class MatlabLine {
 };
 
 // MATLAB's estimate of the first step from the last epoch's cost change: |2 ch_perf / E'(0)|
-// (Fletcher 1987, eq. 2.6.8 form a = 2 dE / E'(0)); NNT 4's srchcha takes -2 ch_perf / E'(0)
-// without the abs().
+// (Fletcher 1987, Practical Methods of Optimization, ch. 2: a = 2 dE / E'(0)); NNT 4's srchcha
+// takes -2 ch_perf / E'(0) without the abs().
 double FirstStepEstimate(double cost_change, double dphi0, bool with_abs) {
   const double estimate = -2.0 * cost_change / dphi0;
   return with_abs ? std::abs(estimate) : estimate;
@@ -505,8 +505,8 @@ Search MatlabCharalambous(MatlabLine& line, const LineSearchOptions& o, double p
     if (db < 0.0 && (!r2012b || delta > o.min_step)) {
       delta = fb > fa ? delta / kScale : delta * kScale;
     } else {
-      // Minimiser of the cubic through (a, fa, da), (b, fb, db) as an offset from a (Fletcher
-      // 1987, eq. 2.4.9 form), safeguarded to [gamma, 1 - gamma] (b - a).
+      // Minimiser of the cubic through (a, fa, da), (b, fb, db) as an offset from a (the point
+      // of Nocedal & Wright 2006, eq. 3.59), safeguarded to [gamma, 1 - gamma] (b - a).
       const double z = 3.0 * (fa - fb) / width + da + db;
       const double w = std::sqrt(z * z - da * db);
       const double denominator = db - da + 2.0 * w;

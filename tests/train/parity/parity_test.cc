@@ -415,7 +415,7 @@ TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
                                parity::CgUpdate::kFletcherReeves, parity::Search::kCha2002));
 }
 
-// --- libtrain's MATLAB line searches inside the reference trainers --------------------------------
+// --- libtrain's MATLAB line searches inside the reference trainers ---------------------------
 
 // The reference trainers' direction logic with libtrain's stateful LineSearch (on libtrain's
 // objective) in place of the reference searches: the trajectory must be the reference's. This is
