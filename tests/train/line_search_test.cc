@@ -562,5 +562,34 @@ TEST(MatlabLineSearch, AscentDirectionGivesAZeroStepAndKeepsTheState) {
   }
 }
 
+// Non-finite trial costs (beyond t = 1 here) count as +infinity in the MATLAB forms too: every
+// search ends inside, below E(0), and reports the points it rejected.
+TEST(MatlabLineSearch, TreatsNonFiniteTrialCostsAsRejected) {
+  for (const MatlabCase& c : MatlabCases()) {
+    for (double ch_perf : {0.0, 20.0}) {
+      Cliff f;
+      LineSearchOptions options;
+      options.matlab_release = c.release;
+      LineSearchState state = LineSearchState::Start(options);
+      state.cost_change = ch_perf;
+      const Vector x = Vector::Zero(2);
+      const Vector direction{{4.0, 0.0}};
+      Vector g0(2);
+      double cost0 = 0.0;
+      f.Evaluate(x, &cost0, &g0);
+      Vector x_new, g_new;
+      const LineSearchResult r =
+          LineSearch(c.type, options, f, x, direction, cost0, g0, &state, &x_new, &g_new);
+      EXPECT_GT(r.step, 0.0) << c.name << " ch_perf " << ch_perf;
+      EXPECT_LE(x_new[0], 1.0) << c.name << " ch_perf " << ch_perf;
+      EXPECT_LT(r.cost, cost0) << c.name << " ch_perf " << ch_perf;
+      EXPECT_TRUE(std::isfinite(g_new[0])) << c.name;
+      if (ch_perf > 0.0) {  // the first trial lies beyond the cliff
+        EXPECT_GT(r.num_non_finite, 0) << c.name;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace propsense::train
