@@ -231,9 +231,11 @@ class AsFunction : public DifferentiableFunction {
 
 // phi(t) in one dimension (x = (t)): the quadratic 3 (t - 1.5)^2 (minimiser 1.5), the quartic
 // (t - 2)^4 + (t - 2)^2 (minimiser 2), and a hilltop 10 - 0.001 t - 5 t^2 + t^4 whose start is a
-// near-maximum (E(-tol) < E(0): srchgol's backward probe moves its origin).
+// near-maximum (E(-tol) < E(0): srchgol's backward probe moves its origin), and a shelf
+// 1 - t (2 - t) up to t = 2, then flat at E(0) = 1 (a far first trial then sees E(b) == E(a),
+// R2012b srchcha's extra stop; NNT 4's sections on).
 struct OneDimensional {
-  enum Kind { kQuadratic, kQuartic, kHilltop } kind;
+  enum Kind { kQuadratic, kQuartic, kHilltop, kShelf } kind;
   double Value(double t, double* derivative) const {
     switch (kind) {
       case kQuadratic:
@@ -247,6 +249,9 @@ struct OneDimensional {
       case kHilltop:
         *derivative = -0.001 - 10.0 * t + 4.0 * t * t * t;
         return 10.0 - 0.001 * t - 5.0 * t * t + t * t * t * t;
+      case kShelf:
+        *derivative = t < 2.0 ? 2.0 * t - 2.0 : 0.0;
+        return t < 2.0 ? 1.0 - t * (2.0 - t) : 1.0;
     }
     return 0.0;
   }
@@ -428,8 +433,8 @@ TEST(MatlabLineSearch, CarriedStateMatchesTheReferenceOverTenSteepestDescentEpoc
 
 // The 1-D functions: the reference agrees call by call, and the analytic facts hold.
 TEST(MatlabLineSearch, EachSearchMatchesTheReferenceOnOneDimensionalFunctions) {
-  for (OneDimensional::Kind kind :
-       {OneDimensional::kQuadratic, OneDimensional::kQuartic, OneDimensional::kHilltop}) {
+  for (OneDimensional::Kind kind : {OneDimensional::kQuadratic, OneDimensional::kQuartic,
+                                    OneDimensional::kHilltop, OneDimensional::kShelf}) {
     const OneDimensional phi{kind};
     const Vector x = Vector::Zero(1);
     for (const MatlabCase& c : MatlabCases()) {
@@ -525,6 +530,35 @@ TEST(MatlabLineSearch, GoldenSectionReportsItsMovedOrigin) {
   EXPECT_EQ(r.origin_offset, -tol);
   EXPECT_EQ(x_new[0], r.step);
   EXPECT_DOUBLE_EQ(r.cost, phi.Perf(Vector::Constant(1, r.step - tol)));
+}
+
+// On the shelf, a first trial at b = |2 ch_perf / E'(0)| = 100 sees E(b) == E(0): R2012b's
+// srchcha stops there and returns b (a step with no decrease, as MATLAB does); NNT 4's has no
+// such stop and sections [0, b] (its points on the shelf move a up) until b - a <= tol, ending
+// at b as well.
+TEST(MatlabLineSearch, CharalambousEqualCostStopIsR2012bOnly) {
+  const OneDimensional phi{OneDimensional::kShelf};
+  AsFunction<OneDimensional> f(phi, 1);
+  const Vector x = Vector::Zero(1);
+  for (auto release : {LineSearchOptions::MatlabRelease::kR2012b,
+                       LineSearchOptions::MatlabRelease::kNnt4}) {
+    LineSearchOptions options;
+    options.matlab_release = release;
+    LineSearchState state = LineSearchState::Start(options);
+    state.cost_change = 100.0;
+    Vector x_new, g_new;
+    const LineSearchResult r = LineSearch(LineSearchType::kCharalambous, options, f, x,
+                                          Vector::Ones(1), phi.Perf(x), phi.Gradient(x), &state,
+                                          &x_new, &g_new);
+    if (release == LineSearchOptions::MatlabRelease::kR2012b) {
+      EXPECT_EQ(r.step, 100.0);
+      EXPECT_EQ(r.cost, 1.0);
+      EXPECT_EQ(r.num_cost_evaluations, 1);
+    } else {
+      EXPECT_EQ(r.step, 100.0);
+      EXPECT_GT(r.num_cost_evaluations, 5);
+    }
+  }
 }
 
 // The original overload ignores the MATLAB release setting (bit for bit).
