@@ -110,7 +110,9 @@ LineSearchResult LineSearch(LineSearchType type, const LineSearchOptions& option
 //    replace max_iterations; a step with a cost equal to E(0) can be returned, as in MATLAB;
 //  - non-finite trial costs count as +infinity (MATLAB would propagate NaN).
 // *x_new = x + step d; *gradient_new = grad E at the point the cost belongs to (see
-// origin_offset). step == 0 leaves *x_new = x, *gradient_new = gradient0 (cost0).
+// origin_offset). step == 0 (from an unmoved origin) leaves *x_new = x, *gradient_new =
+// gradient0 and cost = cost0; an ascent direction (gradient0 . d >= 0) does so without a search
+// and leaves *state unchanged.
 LineSearchResult LineSearch(LineSearchType type, const LineSearchOptions& options,
                             DifferentiableFunction& f, const Eigen::Ref<const Vector>& x,
                             const Eigen::Ref<const Vector>& direction, double cost0,
