@@ -1,9 +1,18 @@
 // `propsense datasets generate` and `propsense datasets describe`: exit codes and output.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "apps/run_cli.h"
 
@@ -89,6 +98,112 @@ TEST(DatasetsCommand, GenerateRewritesAShippedFileByteForByte) {
   EXPECT_NE(ReadWholeFile(dir / "towing_tank.csv"), ReadWholeFile(kSource + "/datasets/towing_tank.csv"));
   EXPECT_NE(ReadWholeFile(dir / "towing_tank.csv").find("seed 11,"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// Every file under `dir`: relative path -> bytes (folders as "dir").
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> entries;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    entries[e.path().lexically_relative(dir).string()] =
+        e.is_directory() ? std::string("dir") : ReadWholeFile(e.path());
+  }
+  return entries;
+}
+
+// Names beside `dir` that start with its name (staging or old folders left behind).
+std::vector<std::string> Siblings(const fs::path& dir) {
+  std::vector<std::string> names;
+  const std::string stem = dir.filename().string() + ".";
+  for (const fs::directory_entry& e : fs::directory_iterator(dir.parent_path())) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(stem, 0) == 0) names.push_back(name);
+  }
+  return names;
+}
+
+// A folder of an earlier run (seed 3, two files) plus a file of the user's.
+fs::path PreviousRun(const std::string& tag) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("propsense_ds_" + tag + "_" + std::to_string(::getpid())) / "data";
+  fs::remove_all(dir.parent_path());
+  fs::create_directories(dir.parent_path());
+  const CliResult r = RunCli("datasets generate --quiet --seed 3 --out-dir " + dir.string() +
+                             " --ship " + kShip + " --only towing_tank,engine_map");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(dir / "NOTES.txt") << "the user's own notes\n";
+  return dir;
+}
+
+TEST(DatasetsCommand, GenerateReplacesTheFolderAsAWholeAndKeepsWhatItDoesNotGenerate) {
+  const fs::path dir = PreviousRun("whole");
+  const std::string engine_map_seed3 = ReadWholeFile(dir / "engine_map.csv");
+  const CliResult r = RunCli("datasets generate --quiet --seed 4 --out-dir " + dir.string() +
+                             " --ship " + kShip + " --only towing_tank");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadWholeFile(dir / "towing_tank.csv").find("seed 4,"), std::string::npos);
+  // Not generated this time: carried over unchanged.
+  EXPECT_EQ(ReadWholeFile(dir / "engine_map.csv"), engine_map_seed3);
+  EXPECT_EQ(ReadWholeFile(dir / "NOTES.txt"), "the user's own notes\n");
+  EXPECT_TRUE(Siblings(dir).empty());
+  fs::remove_all(dir.parent_path());
+}
+
+// A failure after some files were written (here: the file-size limit makes the third file's
+// write fail, as a full disk would) leaves the previous folder byte-identical, exit 1, and no
+// staging folder.
+TEST(DatasetsCommand, AWriteFailureMidWayLeavesThePreviousFolderByteIdentical) {
+  const fs::path dir = PreviousRun("midway");
+  const auto before = Snapshot(dir);
+  // 100 blocks of 512 bytes: towing_tank.csv (32 kB) and open_water.csv (33 kB) fit,
+  // sea_trials.csv (141 kB) does not. SIGXFSZ ignored, so the write fails with EFBIG instead.
+  const CliResult r = RunCli("datasets generate --seed 4 --out-dir " + dir.string() + " --ship " +
+                                 kShip + " --only towing_tank,open_water,sea_trials",
+                             "trap '' XFSZ; ulimit -f 100;");
+  EXPECT_EQ(r.exit_code, 1) << r.all();
+  EXPECT_NE(r.err.find("sea_trials.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(Snapshot(dir), before);
+  EXPECT_TRUE(Siblings(dir).empty());
+  fs::remove_all(dir.parent_path());
+}
+
+// SIGTERM while the run is writing its files: the previous folder is untouched and the staging
+// folder is removed; the process ends by the signal.
+TEST(DatasetsCommand, SigtermMidWayLeavesThePreviousFolderByteIdentical) {
+  const fs::path dir = PreviousRun("sigterm");
+  const auto before = Snapshot(dir);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(PROPSENSE_CLI, PROPSENSE_CLI, "datasets", "generate", "--seed", "4", "--out-dir",
+            dir.c_str(), "--ship", kShip.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until the staging folder holds the steady files (the manoeuvres, seconds of
+  // simulation, come after them), then interrupt.
+  bool staged = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!staged && std::chrono::steady_clock::now() < deadline) {
+    for (const std::string& name : Siblings(dir)) {
+      if (name.find(".staging") != std::string::npos &&
+          fs::exists(dir.parent_path() / name / "engine_map.csv")) {
+        staged = true;
+      }
+    }
+    if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(staged) << "the staging folder never held engine_map.csv";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before the signal (status " << status << ")";
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  EXPECT_EQ(Snapshot(dir), before);
+  EXPECT_TRUE(Siblings(dir).empty());
+  fs::remove_all(dir.parent_path());
 }
 
 TEST(DatasetsCommand, GenerateWithBadArgumentsExitsWithTwo) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "internal/param_check.h"
+#include "internal/staged_directory.h"
 #include "internal/stream_seed.h"
 #include "propsense/plant/machinery/diesel_engine.h"
 #include "propsense/plant/simulation/scenario.h"
@@ -642,13 +643,27 @@ DatasetReport GenerateDatasets(const ShipConfig& ship_config, const DatasetOptio
                        FormatNumber(ship_config.hull.max_displacement_t()) + "] t");
     }
   }
+  const bool manoeuvres_asked = std::find(options.files.begin(), options.files.end(),
+                                          DatasetFile::kManoeuvres) != options.files.end();
+  for (std::size_t i = 0; manoeuvres_asked && i < options.manoeuvres.trials.size(); ++i) {
+    const double d = options.manoeuvres.trials[i].displacement_t;
+    if (!(d >= ship_config.hull.min_displacement_t() - 1e-9 &&
+          d <= ship_config.hull.max_displacement_t() + 1e-9)) {
+      throw InputError("datasets: manoeuvres.trials[" + std::to_string(i) + "].displacement_t: " +
+                       FormatNumber(d) + " t is outside the ship's loading conditions [" +
+                       FormatNumber(ship_config.hull.min_displacement_t()) + ", " +
+                       FormatNumber(ship_config.hull.max_displacement_t()) + "] t");
+    }
+  }
   DatasetReport report;
   report.ship_name = ship_config.name;
   report.seed = options.seed;
-  const std::filesystem::path dir(options.out_dir);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw RunError("datasets: cannot create " + dir.string() + ": " + ec.message());
+  // out_dir is replaced as a whole: every file is written into a sibling staging folder and read
+  // back by the CSV reader, the entries of the old folder not generated here (the ship file,
+  // READMEs, ...) are carried over, and the folders are swapped at the end. Any error before the
+  // swap (and SIGINT/SIGTERM) leaves the old folder as it was and removes the staging folder.
+  internal::StagedDirectory staged(options.out_dir);
+  const std::filesystem::path dir = staged.target();
 
   auto emit = [&](const std::string& name, std::uint64_t stream_seed, train::Table table) {
     GeneratedFile f;
@@ -659,7 +674,7 @@ DatasetReport GenerateDatasets(const ShipConfig& ship_config, const DatasetOptio
     f.columns = static_cast<long>(table.column_names().size());
     const std::string text = train::FormatCsv(table);
     f.bytes = static_cast<long>(text.size());
-    WriteFileAtomically(f.path, text);
+    staged.WriteFile(name, text);
     f.table = std::move(table);
     report.files.push_back(std::move(f));
   };
@@ -682,15 +697,32 @@ DatasetReport GenerateDatasets(const ShipConfig& ship_config, const DatasetOptio
     const std::uint64_t s = FileStreamSeed(options.seed, "engine_map.csv");
     emit("engine_map.csv", s, EngineMap(ship_config, options, s));
   }
-  if (has(DatasetFile::kManoeuvres) && !options.manoeuvres.trials.empty()) {
-    std::filesystem::create_directories(dir / "manoeuvres", ec);
-    if (ec) throw RunError("datasets: cannot create " + (dir / "manoeuvres").string());
+  if (has(DatasetFile::kManoeuvres)) {
     for (const ManoeuvreSpec& spec : options.manoeuvres.trials) {
       const std::string name = "manoeuvres/" + spec.name + ".csv";
       const std::uint64_t s = FileStreamSeed(options.seed, name);
       emit(name, s, Manoeuvre(ship_config, options, spec, name, s));
     }
   }
+  // What was written is what the readers will see: each staged file loads with the project's own
+  // CSV reader, with the rows and columns generated.
+  for (const GeneratedFile& f : report.files) {
+    const std::string staged_path = (staged.staging() / f.name).string();
+    train::Table back;
+    try {
+      back = train::ReadCsv(staged_path);
+    } catch (const std::exception& e) {
+      throw RunError("datasets: " + f.path + " would not load back: " + e.what());
+    }
+    if (back.num_rows() != f.rows || static_cast<long>(back.column_names().size()) != f.columns) {
+      throw RunError("datasets: " + f.path + " loads back with " + std::to_string(back.num_rows()) +
+                     " rows and " + std::to_string(back.column_names().size()) +
+                     " columns, written " + std::to_string(f.rows) + " and " +
+                     std::to_string(f.columns));
+    }
+  }
+  staged.KeepOthers();
+  staged.Commit();
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start)
                       .count();
   return report;
