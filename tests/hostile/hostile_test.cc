@@ -398,4 +398,38 @@ TEST_F(Hostile, MessagesSayWhatIsWrong) {
   ExpectNoTemporaryFiles();
 }
 
+// Class 9b -- deep physics messages: a value the physics cannot take is reported by the file and
+// key that hold it, with the allowed range, before the run (a stiff engine lag against RK4's
+// step, an external force beyond the hull table), or with both files and the bounding key when
+// it surfaces during the run (a hull table below the ship's speed); never a bare
+// "ship_speed_mps inf outside the tabulated range".
+TEST_F(Hostile, DeepPhysicsErrorsNameTheFileAndKey) {
+  const std::string ship = ReadWholeFile(Path("ship.json"));
+  Write("stiff.json", Replace(ship, "\"torque_time_constant_s\": {\"value\": 0.12",
+                              "\"torque_time_constant_s\": {\"value\": 0.001"));
+  Write("short_table.json", Replace(ship, "\"table_max_speed_mps\": {\"value\": 13.0",
+                                    "\"table_max_speed_mps\": {\"value\": 3.0"));
+  Write("storm.json", Replace(ReadWholeFile(Path("scenario.json")),
+                              "\"external_force_n\": {\"initial\": 0.0",
+                              "\"external_force_n\": {\"initial\": 1e12"));
+  const auto before = Snapshot();
+  const CliResult stiff = RunCli("simulate --ship " + Path("stiff.json") + " --scenario " + Path("scenario.json"));
+  EXPECT_EQ(stiff.exit_code, 2) << stiff.all();
+  EXPECT_NE(stiff.err.find("scenario.json: step_s: 0.05 s is too long for RK4 with stiff.json"),
+            std::string::npos) << stiff.err;
+  EXPECT_NE(stiff.err.find("stiff.json engine.torque_time_constant_s"), std::string::npos) << stiff.err;
+  const CliResult storm = RunCli("simulate --ship " + Path("ship.json") + " --scenario " + Path("storm.json"));
+  EXPECT_EQ(storm.exit_code, 2) << storm.all();
+  EXPECT_NE(storm.err.find("storm.json: external_force_n.initial: 1e+12 N outside the allowed range"),
+            std::string::npos) << storm.err;
+  const CliResult table = RunCli("simulate --ship " + Path("short_table.json") + " --scenario " + Path("scenario.json"));
+  EXPECT_EQ(table.exit_code, 2) << table.all();
+  EXPECT_NE(table.err.find("scenario.json with short_table.json, during the run:"), std::string::npos)
+      << table.err;
+  EXPECT_NE(table.err.find("short_table.json hull.table_max_speed_mps (3 m/s)"), std::string::npos)
+      << table.err;
+  EXPECT_EQ(Snapshot(), before);
+  ExpectNoTemporaryFiles();
+}
+
 }  // namespace

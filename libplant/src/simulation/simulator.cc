@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
 #include "propsense/plant/control/efficiency_optimiser.h"
 #include "propsense/plant/simulation/integrator.h"
+#include "simulation/run_checks.h"
 #include "propsense/plant/propulsion/sensors.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
@@ -177,6 +179,11 @@ SteadyState SteadyStateAtHandle(const Ship& ship, const ShipConfig& config, Comb
   return s;
 }
 
+namespace {
+SimulationReport RunSimulation(const Ship& ship_model, const ShipConfig& config,
+                               const Scenario& scenario, const SimulationOptions& options);
+}  // namespace
+
 SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
                           const SimulationOptions& options) {
   CheckRun(config, scenario, options);
@@ -184,9 +191,24 @@ SimulationReport Simulate(const ShipConfig& config, const Scenario& scenario,
   return Simulate(*ship, config, scenario, options);
 }
 
+// Errors the physics raises during a run get the files and keys that bound it; errors of the
+// checks before the run already name them.
 SimulationReport Simulate(const Ship& ship_model, const ShipConfig& config,
                           const Scenario& scenario, const SimulationOptions& options) {
+  const std::string own = scenario.source_file + ":";
+  try {
+    return RunSimulation(ship_model, config, scenario, options);
+  } catch (const InputError& e) {
+    if (!scenario.source_file.empty() && std::string_view(e.what()).substr(0, own.size()) == own) throw;
+    throw InputError(RunErrorContext(config, scenario, e.what()));
+  }
+}
+
+namespace {
+SimulationReport RunSimulation(const Ship& ship_model, const ShipConfig& config,
+                               const Scenario& scenario, const SimulationOptions& options) {
   CheckRun(config, scenario, options);
+  CheckExternalForce(ship_model, config, scenario);
   const double h = scenario.step_s;
   const std::string ship_file = config.source_file + " control_periods";
   const long sensor_every =
@@ -266,6 +288,7 @@ SimulationReport Simulate(const Ship& ship_model, const ShipConfig& config,
   input.displacement_t = delta;
   input.fuel_index = trim.fuel_index;
   double pitch_ref = trim.setpoints.pitch_ratio;
+  CheckStepStability(plant, config, scenario, x, input);
 
   SimulationReport report;
   report.ship_name = config.name;
@@ -384,8 +407,8 @@ SimulationReport Simulate(const Ship& ship_model, const ShipConfig& config,
     stepper.DoStep(system, &x, t, h);
     plant.Project(&x);
     if (!x.allFinite()) {
-      throw RunError(scenario.source_file + ": state became non-finite at t = " +
-                     std::to_string(t + h) + " s");
+      throw RunError(RunErrorContext(config, scenario, "state became non-finite at t = " +
+                                                           std::to_string(t + h) + " s"));
     }
   }
   const auto wall_end = std::chrono::steady_clock::now();
@@ -430,6 +453,8 @@ SimulationReport Simulate(const Ship& ship_model, const ShipConfig& config,
   }
   return report;
 }
+
+}  // namespace
 
 std::string SimulationReport::ToText() const {
   std::ostringstream out;
