@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <set>
+#include <string>
+
 #include "propsense/train/error.h"
 
 namespace propsense::plant {
@@ -81,13 +85,25 @@ TEST(FaultSchedule, InvalidFaultIsRejectedWithItsIndex) {
   }
 }
 
-TEST(FaultKind, NamesRoundTrip) {
-  for (FaultKind k : {FaultKind::kPitchSensorOffset, FaultKind::kHydraulicLeak,
-                      FaultKind::kSensorStuck, FaultKind::kPropellerTorqueRise}) {
-    FaultKind back;
-    ASSERT_TRUE(FromString(ToString(k), &back));
-    EXPECT_EQ(back, k);
+// Every kind (the enumeration's ten), each name distinct, back to its kind; an unknown name is
+// refused.
+TEST(FaultKind, EveryKindsNameRoundTrips) {
+  const FaultKind kinds[] = {FaultKind::kPitchSensorOffset,   FaultKind::kHydraulicLeak,
+                             FaultKind::kShaftSpeedSensorOffset, FaultKind::kDieselGainChange,
+                             FaultKind::kAddedResistance,     FaultKind::kPropellerThrustLoss,
+                             FaultKind::kPropellerTorqueRise, FaultKind::kSensorOffset,
+                             FaultKind::kSensorDrift,         FaultKind::kSensorStuck};
+  std::set<std::string> names;
+  for (FaultKind k : kinds) {
+    names.insert(ToString(k));
+    FaultKind back = FaultKind::kPitchSensorOffset;
+    ASSERT_TRUE(FromString(ToString(k), &back)) << ToString(k);
+    EXPECT_EQ(back, k) << ToString(k);
   }
+  EXPECT_EQ(names.size(), std::size(kinds));
+  EXPECT_EQ(static_cast<int>(FaultKind::kSensorStuck) + 1, static_cast<int>(std::size(kinds)));
+  FaultKind unused = FaultKind::kHydraulicLeak;
+  EXPECT_FALSE(FromString("sensor_frozen", &unused));
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "propsense/train/csv.h"
@@ -285,6 +287,130 @@ TEST(SimulatorFaults, BrakePowerSensorFaultLeavesThePlantUntouched) {
   const double drift = Mean(r.faulty, "meas_brake_power_w", 690, 700) -
                        Mean(r.faulty, "true_brake_power_w", 690, 700);
   EXPECT_NEAR(drift, 2000.0 * 595.0, 30000.0);
+}
+
+// ---- every sensor fault kind on every sensor, onset and clearing (noise-free sensors, so the
+// measurement is the truth plus exactly the fault) ----
+
+ShipConfig NoiseFreeFerry() {
+  ShipConfig c = Ferry();
+  c.sensors.noise_std.fill(0.0);
+  return c;
+}
+
+// Manoeuvring at handle 0.6 with a step to 0.8 at 150 s, so every true signal moves while a
+// fault is active (a stuck sensor must then differ from its truth).
+Scenario HandleStep() {
+  Scenario s = Base(CombinatorMode::kManoeuvring, 0.6, 23500.0, 400.0);
+  s.command.events.push_back({150.0, 0.8, 0.0});
+  return s;
+}
+
+// A sensor offset on each of the eight sensors, on from 100 s to 300 s: the measurement is the
+// truth plus the offset on exactly the logged rows 100 <= t < 300, and the truth itself before
+// and after.
+TEST(SimulatorFaults, SensorOffsetOnEverySensorShiftsItsMeasurementFromOnsetToEnd) {
+  const ShipConfig c = NoiseFreeFerry();
+  for (int i = 0; i < kSensorCount; ++i) {
+    const SensorId id = static_cast<SensorId>(i);
+    const std::string name = ToString(id);
+    // At a steady state: the fuel index is the governor's output, which the sensor samples
+    // before the governor's update at the same instant and the log after it, so while it moves
+    // the logged truth is one governor period ahead of what was measured.
+    Scenario s = Base(CombinatorMode::kManoeuvring, 0.6, 23500.0, 400.0);
+    FaultSpec f = Fault(FaultKind::kSensorOffset, 0.0);
+    f.sensor = id;
+    // 5 % of the sensor's value at the start, so the offset is visible on every scale.
+    const SimulationReport healthy = Simulate(c, s, {});
+    f.magnitude = 0.05 * std::abs(healthy.log.Column("true_" + name)[0]) + 1e-3;
+    f.end_s = 300.0;
+    s.faults.push_back(f);
+    const SimulationReport r = Simulate(c, s, {});
+    const auto t = r.log.Column("time_s");
+    const auto meas = r.log.Column("meas_" + name);
+    const auto truth = r.log.Column("true_" + name);
+    int active_rows = 0;
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+      const double expected = (t[k] >= 100.0 && t[k] < 300.0) ? f.magnitude : 0.0;
+      active_rows += expected != 0.0;
+      ASSERT_NEAR(meas[k] - truth[k], expected, 1e-9 * (std::abs(truth[k]) + f.magnitude))
+          << name << " at t = " << t[k];
+    }
+    EXPECT_EQ(active_rows, 200) << name;
+    EXPECT_EQ(r.log.Column("faults_active")[99], 0.0) << name;
+    EXPECT_EQ(r.log.Column("faults_active")[100], 1.0) << name;
+    EXPECT_EQ(r.log.Column("faults_active")[300], 0.0) << name;
+  }
+}
+
+// A stuck sensor holds the last value it measured before the onset while the truth moves, and
+// follows the truth again once the fault clears.
+TEST(SimulatorFaults, StuckSensorHoldsItsLastValueUntilTheFaultClears) {
+  const ShipConfig c = NoiseFreeFerry();
+  for (int i = 0; i < kSensorCount; ++i) {
+    const SensorId id = static_cast<SensorId>(i);
+    const std::string name = ToString(id);
+    Scenario s = HandleStep();
+    FaultSpec f = Fault(FaultKind::kSensorStuck, 0.0);
+    f.sensor = id;
+    f.end_s = 300.0;
+    s.faults.push_back(f);
+    const SimulationReport r = Simulate(c, s, {});
+    const auto t = r.log.Column("time_s");
+    const auto meas = r.log.Column("meas_" + name);
+    const auto truth = r.log.Column("true_" + name);
+    ASSERT_EQ(t[100], 100.0);
+    const double held = meas[100];
+    // Before the onset the measurement is the truth; the held value is the one sampled last
+    // before 100 s (at 99.9 s), within the steady state's drift over 0.9 s of the 99 s row.
+    EXPECT_NEAR(meas[99], truth[99], 1e-12 * std::abs(truth[99]) + 1e-15) << name;
+    EXPECT_NEAR(held, truth[99], 1e-3 * std::abs(truth[99]) + 1e-9) << name;
+    double truth_moved = 0.0;
+    for (Eigen::Index k = 100; k < 300; ++k) {
+      ASSERT_EQ(meas[k], held) << name << " at t = " << t[k];
+      truth_moved = std::max(truth_moved, std::abs(truth[k] - held));
+    }
+    // The handle step moved the truth away from the held value (the test can see a stuck value).
+    EXPECT_GT(truth_moved, 1e-3 * std::abs(held)) << name;
+    // Cleared: the measurement is the truth again. The fuel index (the governor's output, see
+    // above) still moves after the handle step, so it is the truth within one governor update.
+    const double tolerance = id == SensorId::kFuelIndex ? 1e-3 : 1e-12;
+    for (Eigen::Index k = 300; k < t.size(); ++k) {
+      ASSERT_NEAR(meas[k], truth[k], tolerance * std::abs(truth[k]) + 1e-15) << name << " at t = " << t[k];
+    }
+    EXPECT_NE(meas[300], held) << name;
+  }
+}
+
+// A plant fault acts from its onset, not before, and its effect goes when it clears: the run is
+// identical to the healthy one on every row before the onset, the diesel gain loss raises the
+// fuel index by 1/0.8 while on, and 300 s after it cleared the run is back at the healthy state.
+TEST(SimulatorFaults, PlantFaultStartsAtItsOnsetAndItsEffectEndsWhenItClears) {
+  const ShipConfig c = Ferry();
+  Scenario s = Base(CombinatorMode::kManoeuvring, 0.8, 23500.0, 900.0);
+  const SimulationReport healthy = Simulate(c, s, {});
+  FaultSpec f = Fault(FaultKind::kDieselGainChange, -0.2);
+  f.end_s = 400.0;
+  s.faults.push_back(f);
+  const SimulationReport faulty = Simulate(c, s, {});
+  const Eigen::MatrixXd& a = healthy.log.numeric();
+  const Eigen::MatrixXd& b = faulty.log.numeric();
+  const Eigen::Index gain_column = faulty.log.NumericIndex("fault_diesel_gain_change");
+  for (Eigen::Index k = 0; k < 100; ++k) {
+    for (Eigen::Index j = 0; j < a.cols(); ++j) {
+      ASSERT_EQ(a(k, j), b(k, j)) << "row " << k << " column " << healthy.log.numeric_column_names()[static_cast<std::size_t>(j)];
+    }
+  }
+  EXPECT_EQ(b(99, gain_column), 0.0);
+  EXPECT_EQ(b(100, gain_column), -0.2);
+  EXPECT_EQ(b(399, gain_column), -0.2);
+  EXPECT_EQ(b(400, gain_column), 0.0);
+  EXPECT_NEAR(Mean(faulty, "fuel_index_command", 300, 400) / Mean(healthy, "fuel_index_command", 300, 400),
+              1.0 / 0.8, 0.02);
+  EXPECT_NEAR(Mean(faulty, "fuel_index_command", 700, 900) / Mean(healthy, "fuel_index_command", 700, 900),
+              1.0, 0.002);
+  EXPECT_NEAR(Mean(faulty, "state_ship_speed_mps", 700, 900), Mean(healthy, "state_ship_speed_mps", 700, 900),
+              0.002);
 }
 
 // ---- determinism and input checks ----
