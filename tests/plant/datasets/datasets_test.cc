@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
+#include <string>
 
 #include "propsense/plant/machinery/diesel_engine.h"
 #include "propsense/plant/hydrodynamics/holtrop_mennen.h"
@@ -67,26 +70,30 @@ class GeneratedDatasetsT : public ::testing::Test {
 using GeneratedDatasets = GeneratedDatasetsT<true>;
 using SteadyDatasets = GeneratedDatasetsT<false>;
 
-void ExpectSameValues(const train::Table& shipped, const train::Table& regenerated,
-                      const std::string& name) {
-  ASSERT_EQ(shipped.column_names(), regenerated.column_names()) << name;
-  ASSERT_EQ(shipped.num_rows(), regenerated.num_rows()) << name;
-  for (const std::string& c : shipped.column_names()) {
-    if (shipped.IsTextColumn(c)) {
-      EXPECT_EQ(shipped.TextColumn(c), regenerated.TextColumn(c)) << name << " " << c;
-      continue;
-    }
-    const Eigen::VectorXd a = shipped.Column(c);
-    const Eigen::VectorXd b = regenerated.Column(c);
-    int mismatches = 0;
-    for (Eigen::Index i = 0; i < a.size(); ++i) {
-      const double tolerance = 1e-9 * std::max(std::abs(a[i]), std::abs(b[i]));
-      if (!(std::abs(a[i] - b[i]) <= tolerance) && ++mismatches <= 3) {
-        ADD_FAILURE() << name << " column " << c << " row " << i << ": shipped " << a[i]
-                      << ", regenerated " << b[i];
-      }
-    }
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Byte equality, and on a difference the first line that differs (to tell a last-digit change
+// from a changed generator at a glance).
+void ExpectSameBytes(const std::string& shipped_path, const std::string& regenerated_path,
+                     const std::string& name) {
+  const std::string a = ReadBytes(shipped_path), b = ReadBytes(regenerated_path);
+  if (a == b) return;
+  std::istringstream la(a), lb(b);
+  std::string x, y;
+  int line = 0;
+  while (true) {
+    ++line;
+    const bool more_a = static_cast<bool>(std::getline(la, x));
+    const bool more_b = static_cast<bool>(std::getline(lb, y));
+    if (!more_a || !more_b || x != y) break;
   }
+  ADD_FAILURE() << name << ": not byte-identical to the regeneration, first at line " << line
+                << "\n  shipped:     " << x << "\n  regenerated: " << y;
 }
 
 // Standard deviation of (measured - true) / sigma over a column pair.
@@ -102,13 +109,18 @@ double NormalisedErrorStd(const Eigen::VectorXd& measured, const Eigen::VectorXd
   return std::sqrt(sum2 / n - (sum / n) * (sum / n));
 }
 
-TEST_F(GeneratedDatasets, ShippedFilesAreExactlyWhatTheGeneratorWritesWithTheDefaultSeed) {
+// Byte for byte, not to a tolerance: README promises the shipped files are exactly the
+// generator's output with the default seed, and on the project's platform (Debian 12, x86-64 at
+// its baseline ISA so no FMA contraction, GCC 12, glibc's libm) the same seed gives the same
+// doubles; measured, all 14 files regenerate byte-identical. A tolerance (it was 1e-9
+// relative) would let a real change of the generator below it pass, and the 8-digit rounding of
+// the manoeuvres cannot hide a last-bit change at a rounding boundary anyway. Another platform
+// (other libm, FMA) may differ in the last digits: regenerate there rather than loosen this.
+TEST_F(GeneratedDatasets, ShippedFilesAreByteIdenticalToTheGeneratorsOutputWithTheDefaultSeed) {
   std::set<std::string> generated;
   for (const GeneratedFile& f : report_->files) {
     generated.insert(f.name);
-    const train::Table shipped = train::ReadCsv(kShippedDir + "/" + f.name);
-    const train::Table regenerated = train::ReadCsv(f.path);
-    ExpectSameValues(shipped, regenerated, f.name);
+    ExpectSameBytes(kShippedDir + "/" + f.name, f.path, f.name);
   }
   // And the folder ships no stale CSV file that the generator no longer writes.
   for (const fs::path& sub : {fs::path(kShippedDir), fs::path(kShippedDir) / "manoeuvres"}) {
