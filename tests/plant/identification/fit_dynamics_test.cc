@@ -86,7 +86,19 @@ DynamicsFitOptions Options() {
   return o;
 }
 
-TEST(FitDynamics, RecoversTheSimulatorsOwnParametersFromASimulatedManoeuvreWithinOnePercent) {
+// Noise-free, so the only error left is the fit's own model of the run: it sees the inputs as
+// 20 ms samples (linearly interpolated) where the simulation used the continuous functions. For
+// the fastest input component (period 0.9 s) linear interpolation is off by up to
+// (omega dt)^2 / 8 = (2 pi / 0.9 * 0.02)^2 / 8 = 2.4e-3 of its amplitude, a bias that reaches
+// the parameters seen through the fast dynamics: the engine lag (0.12 s, six samples) most, then
+// the shaft's friction split (correlation -0.995 between static and viscous) and its inertia;
+// the gain and the surge mass, set by the slow components, hardly. Measured (relative): gain
+// 6.8e-7, lag 9.2e-4, inertia 4.7e-5, static friction 3.2e-4, viscous 1.4e-4, surge mass
+// 1.8e-8, added-mass coefficient 2.9e-7, each far above its standard error (lag: 2e-5), i.e.
+// bias, not noise. Tolerances: the lag at the interpolation bound 2.5e-3; the others a little
+// over three times the measured bias (the run is deterministic), so a fit that lost a factor of
+// three in accuracy fails here where the former 1 % let it pass.
+TEST(FitDynamics, RecoversTheSimulatorsOwnParametersWithinTheBiasOfItsInputInterpolation) {
   const train::Table log = SimulateManoeuvre(120.0);
   const DynamicsFitResult r = FitDynamics({log}, Options());
   const DieselEngine truth_engine(testing::FerryEngine());
@@ -97,13 +109,13 @@ TEST(FitDynamics, RecoversTheSimulatorsOwnParametersFromASimulatedManoeuvreWithi
     EXPECT_TRUE(s.success) << FormatFitReport(s);
     std::cout << FormatFitReport(s);
   }
-  EXPECT_NEAR(r.diesel_gain_nm / truth_engine.torque_gain_nm(), 1.0, 0.01);
-  EXPECT_NEAR(r.diesel_time_constant_s / 0.12, 1.0, 0.01);
-  EXPECT_NEAR(r.shaft_inertia_kgm2 / truth_shaft.inertia_kgm2, 1.0, 0.01);
-  EXPECT_NEAR(r.friction_static_nm / truth_shaft.friction_static_nm, 1.0, 0.01);
-  EXPECT_NEAR(r.friction_viscous_nm_per_rps / truth_shaft.friction_viscous_nm_per_rps, 1.0, 0.01);
-  EXPECT_NEAR(r.surge_mass_kg / truth_mass, 1.0, 0.01);
-  EXPECT_NEAR(r.added_mass_coefficient / 2.7, 1.0, 0.01);
+  EXPECT_NEAR(r.diesel_gain_nm / truth_engine.torque_gain_nm(), 1.0, 3e-6);
+  EXPECT_NEAR(r.diesel_time_constant_s / 0.12, 1.0, 2.5e-3);
+  EXPECT_NEAR(r.shaft_inertia_kgm2 / truth_shaft.inertia_kgm2, 1.0, 2e-4);
+  EXPECT_NEAR(r.friction_static_nm / truth_shaft.friction_static_nm, 1.0, 1e-3);
+  EXPECT_NEAR(r.friction_viscous_nm_per_rps / truth_shaft.friction_viscous_nm_per_rps, 1.0, 5e-4);
+  EXPECT_NEAR(r.surge_mass_kg / truth_mass, 1.0, 1e-7);
+  EXPECT_NEAR(r.added_mass_coefficient / 2.7, 1.0, 1e-6);
 }
 
 TEST(FitDynamics, NoisyTorqueGivesDieselParametersWithinThreeStandardErrors) {
