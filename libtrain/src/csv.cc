@@ -123,6 +123,44 @@ bool IsOutOfRangeNumber(std::string_view field) {
   return result.ec == std::errc::result_out_of_range && result.ptr == last;
 }
 
+namespace {
+
+// Base-10 order of the leading nonzero digit of a decimal number ("0.00123e-5" -> -8), saturated;
+// only its sign is used, for a number out of a double's range (|order| > 300).
+long long DecimalOrder(std::string_view field) {
+  field = TrimBlanks(field);
+  if (!field.empty() && (field.front() == '+' || field.front() == '-')) field.remove_prefix(1);
+  long long integer_digits = 0, leading_zeros = 0;
+  bool point = false, nonzero = false;
+  std::size_t i = 0;
+  for (; i < field.size(); ++i) {
+    const char c = field[i];
+    if (c == '.') {
+      point = true;
+    } else if (c >= '0' && c <= '9') {
+      if (!point) ++integer_digits;
+      if (!nonzero && c == '0') ++leading_zeros;
+      if (c != '0') nonzero = true;
+    } else {
+      break;
+    }
+  }
+  long long exponent = 0;
+  if (i < field.size() && (field[i] == 'e' || field[i] == 'E')) {
+    std::string_view e = field.substr(i + 1);
+    const bool negative = !e.empty() && e.front() == '-';
+    if (!e.empty() && (e.front() == '-' || e.front() == '+')) e.remove_prefix(1);
+    for (char c : e) {
+      if (c < '0' || c > '9') break;
+      exponent = std::min<long long>(exponent * 10 + (c - '0'), 1000000000LL);
+    }
+    if (negative) exponent = -exponent;
+  }
+  return integer_digits - 1 - leading_zeros + exponent;
+}
+
+}  // namespace
+
 std::string FormatDouble(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -281,10 +319,16 @@ class LineParser {
       double value = 0.0;
       if (!ParseDouble(fields_[k], &value)) {
         if (IsOutOfRangeNumber(fields_[k])) {
+          // Underflow policy: a number too small for a double (it would read as 0; subnormals
+          // down to 4.9406564584124654e-324 are kept) is refused like one too large, since
+          // reading it silently as 0 changes the value.
           throw InputError(Where(source_, line_number_) + "column '" + header_[k] + "' (" +
-                           std::to_string(k + 1) + "): '" + fields_[k] +
-                           "' is out of range, expected a number of magnitude between " +
-                           "2.2250738585072014e-308 and 1.7976931348623157e308 (or 0)");
+                           std::to_string(k + 1) + "): '" + fields_[k] + "' is out of range, " +
+                           (DecimalOrder(fields_[k]) < 0
+                                ? "too small for a double (it would read as 0): expected 0 or a "
+                                  "magnitude of at least 4.9406564584124654e-324"
+                                : "too large for a double: expected a magnitude of at most "
+                                  "1.7976931348623157e308"));
         }
         throw InputError(Where(source_, line_number_) + "column '" + header_[k] + "' (" +
                          std::to_string(k + 1) + "): '" + fields_[k] +

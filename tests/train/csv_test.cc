@@ -517,9 +517,11 @@ namespace {
 // Issue 12: a number beyond a double is "out of range", not "not a number".
 TEST(Csv, NumberBeyondADoubleIsOutOfRange) {
   EXPECT_EQ(ParseError("a,b\n1,2\n3,1e400\n"),
-            "trial.csv:3: column 'b' (2): '1e400' is out of range, expected a number of magnitude "
-            "between 2.2250738585072014e-308 and 1.7976931348623157e308 (or 0)");
-  EXPECT_NE(ParseError("a\n-1e-400\n").find("is out of range"), std::string::npos);
+            "trial.csv:3: column 'b' (2): '1e400' is out of range, too large for a double: "
+            "expected a magnitude of at most 1.7976931348623157e308");
+  EXPECT_EQ(ParseError("a\n-1e-400\n"),
+            "trial.csv:2: column 'a' (1): '-1e-400' is out of range, too small for a double (it "
+            "would read as 0): expected 0 or a magnitude of at least 4.9406564584124654e-324");
   EXPECT_NE(ParseError("a\n1e4x\n").find("is not a number"), std::string::npos);
   EXPECT_TRUE(IsOutOfRangeNumber(" +1e999 "));
   EXPECT_FALSE(IsOutOfRangeNumber("1e308"));
@@ -533,6 +535,63 @@ TEST(Csv, CarriageReturnInsideALineIsALineEndingError) {
             "expected LF or CRLF line endings throughout");
   EXPECT_NE(ParseError("a,b\r\n1,2\n3,4\r5,6\n").find("trial.csv:3: carriage return"), std::string::npos);
   EXPECT_EQ(ParseError("a,b\r\n1,2\r\n3,4\n"), "");  // CRLF and LF lines are both line ends
+}
+
+// ---- edge classes (issue 16): each with the reader's policy ----
+
+// A NUL byte is never text: refused naming its line, in the header, a field or a line of its own.
+TEST(Csv, NulByteIsRefusedNamingItsLine) {
+  EXPECT_EQ(ParseError(std::string("a,b\n1,2\0x\n3,4\n", 14)), "trial.csv:2: NUL byte, expected text");
+  EXPECT_EQ(ParseError(std::string("a\0,b\n1,2\n", 9)), "trial.csv:1: NUL byte, expected text");
+  EXPECT_EQ(ParseError(std::string("a,b\n1,2\n\0\n", 10)), "trial.csv:3: NUL byte, expected text");
+}
+
+// A closing quote ends its field: anything before the next comma is refused (RFC 4180 sec. 2,
+// rule 7: a quoted field is the whole field), in data and header alike; a quoted number is a
+// number.
+TEST(Csv, TextAfterAClosingQuoteIsRefused) {
+  EXPECT_EQ(ParseError("a,b\n\"1\"x,2\n"), "trial.csv:2: field 1: unexpected text after closing quote");
+  EXPECT_EQ(ParseError("\"a\"b,c\n1,2\n"), "trial.csv:1: field 1: unexpected text after closing quote");
+  const Table t = ParseCsv("a,b\n\"1.5\",2\n", "trial.csv");
+  EXPECT_EQ(t.Column("a")[0], 1.5);
+}
+
+// A header without rows is a valid table of zero rows (the columns are known): the reader
+// accepts it and each command decides (training needs rows and says so, `csv check` reports 0
+// rows). With or without a final line end, and with comments after the header.
+TEST(Csv, HeaderOnlyFileIsATableOfZeroRows) {
+  for (const char* text : {"a,b\n", "a,b", "a,b\r\n", "a,b\n# no data yet\n\n"}) {
+    const Table t = ParseCsv(text, "trial.csv");
+    EXPECT_EQ(t.num_rows(), 0) << text;
+    EXPECT_EQ(t.column_names(), (std::vector<std::string>{"a", "b"})) << text;
+    EXPECT_EQ(t.Column("b").size(), 0) << text;
+  }
+}
+
+// Underflow policy: a subnormal is kept as its nearest double; a number that would round to 0
+// is out of range (it is not 0: reading it as 0 would change it silently), as one that would
+// overflow.
+TEST(Csv, UnderflowKeepsSubnormalsAndRefusesWhatWouldReadAsZero) {
+  const Table t = ParseCsv("a\n1e-310\n4.9406564584124654e-324\n0e-999\n", "trial.csv");
+  EXPECT_EQ(t.Column("a")[0], 1e-310);
+  EXPECT_EQ(t.Column("a")[1], std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(t.Column("a")[2], 0.0);  // an exact zero in any notation is zero
+  for (const char* tiny : {"1e-400", "0.0001e-320", "-2e-330"}) {
+    EXPECT_NE(ParseError(std::string("a\n") + tiny + "\n").find("too small for a double"), std::string::npos)
+        << tiny;
+  }
+  EXPECT_NE(ParseError("a\n12345e305\n").find("too large for a double"), std::string::npos);
+}
+
+// CR-only line endings (old Mac files) are named as line endings at line 1, not as a field
+// count; a CR-only file of one line cannot be told from a header with a stray CR and reads as
+// the header.
+TEST(Csv, CrOnlyLineEndingsAreNamedAsLineEndings) {
+  const std::string message = ParseError("a,b\r1,2\r3,4\r");
+  EXPECT_EQ(message,
+            "trial.csv:1: carriage return inside a line: line endings are CR-only or mixed, "
+            "expected LF or CRLF line endings throughout");
+  EXPECT_EQ(message.find("fields"), std::string::npos);
 }
 
 // The duplicate-header check is linear: 100 000 names, the duplicate at the end.

@@ -823,6 +823,10 @@ std::string TableDescription::ToText() const {
       for (std::size_t i = 0; i < c.counts.size(); ++i) {
         out << (i ? ", " : "") << c.counts[i].first << " " << c.counts[i].second;
       }
+    } else if (c.finite == 0) {
+      // No finite value (a header-only file, or only nan/inf): no range to print.
+      out << std::setw(15) << "-" << std::setw(15) << "-" << std::setw(15) << "-";
+      if (rows > 0) out << "  (" << rows << " not finite)";
     } else {
       out << std::setprecision(7) << std::setw(15) << c.min << std::setw(15) << c.max
           << std::setw(15) << c.mean;

@@ -566,5 +566,25 @@ TEST(Datasets, DescribeTableGivesRangesMeansAndSplitCounts) {
   EXPECT_NE(text.find("train 2, test 1"), std::string::npos) << text;
 }
 
+// A header-only file has no range: the description says so instead of printing 0 0 0.
+TEST(Datasets, DescribeTableOfAHeaderOnlyFilePrintsNoRange) {
+  const TableDescription d = DescribeTable(train::ParseCsv("ship_speed_mps,hull_resistance_n\n", "empty.csv"));
+  EXPECT_EQ(d.rows, 0);
+  ASSERT_EQ(d.columns.size(), 2u);
+  EXPECT_EQ(d.columns[0].finite, 0);
+  const std::string text = d.ToText();
+  EXPECT_NE(text.find("empty.csv: 0 rows, 2 columns"), std::string::npos) << text;
+  std::istringstream lines(text);
+  std::string line;
+  int described = 0;
+  while (std::getline(lines, line)) {
+    if (line.find("ship_speed_mps") == std::string::npos && line.find("hull_resistance_n") == std::string::npos) continue;
+    ++described;
+    EXPECT_EQ(line.find('0'), std::string::npos) << line;  // no invented min/max/mean of 0
+    EXPECT_NE(line.find(" - "), std::string::npos) << line;
+  }
+  EXPECT_EQ(described, 2);
+}
+
 }  // namespace
 }  // namespace propsense::plant
