@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -259,6 +260,65 @@ TEST(BuildDataset, BadInputsAreRejectedWithClearMessages) {
                                   CsvReadOptions{{"split"}, {}, true});
   EXPECT_EQ(Message([&] { BuildDataset(with_nan, Options("all")); }),
             "n.csv:3: column 'y_n': expected a finite number, got nan");
+}
+
+// The run-boundary rules of tapped delays (dataset.h), each at its edge: a time step <= 0
+// (equal or decreasing time) starts a run, a step of exactly gap_factor (1.5) times the median
+// positive step does not, the next double above it does.
+TEST(RunIds, TimeStepsAtOrBelowZeroAndAboveOneAndAHalfMediansStartARun) {
+  const double just_above = std::nextafter(21.5, 22.0);  // 21.5 - 20 is exactly 1.5; this is not
+  const std::vector<double> time = {0, 1, 2, 3, 3, 4, 3.5, 4.5, 5.5, 7.0, 8.0, 9.0,
+                                    10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, just_above, 22.5};
+  //                        run:  0  0  0  0  1  1  2    2    2    2    2    2 ...  2, 3, 3
+  Matrix v(static_cast<Eigen::Index>(time.size()), 1);
+  for (std::size_t i = 0; i < time.size(); ++i) v(static_cast<Eigen::Index>(i), 0) = time[i];
+  const Table t({"time_s"}, v);
+  const std::vector<Eigen::Index> runs = RunIds(t, {});
+  // Median of the positive steps: 1 (all but 1.5 and 1.5 + 3.6e-15 are 1), so the gap is 1.5.
+  EXPECT_EQ(runs[3], 0);
+  EXPECT_EQ(runs[4], 1);   // step 0: a repeated time starts a run
+  EXPECT_EQ(runs[6], 2);   // step -0.5: time going back starts a run
+  EXPECT_EQ(runs[9], 2);   // step 7.0 - 5.5 = 1.5 exactly: not a gap
+  EXPECT_EQ(runs[22], 2);
+  EXPECT_EQ(runs[23], 3);  // step 1.5 + 3.6e-15: a gap
+  EXPECT_EQ(runs[24], 3);
+  // The factor is an option: at 1.4 the exact 1.5 step is a gap as well.
+  TimeSeriesOptions tighter;
+  tighter.gap_factor = 1.4;
+  EXPECT_EQ(RunIds(t, tighter)[9], 3);
+}
+
+// The first rows of a run, without the full history of the largest delay D, give no sample: with
+// runs starting at rows 0, 40 and 43 (a run of 3 rows, shorter than D + 1 = 5) and division
+// "all", exactly D rows per run of at least D rows and the whole short run have no sample; each
+// run's first sample is its row D, its delayed feature the run's first row.
+TEST(BuildDataset, TheFirstDelayRowsOfEveryRunGiveNoSample) {
+  const Eigen::Index n = 80;
+  Matrix v(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    v(i, 0) = static_cast<double>(i) + (i >= 40 ? 100.0 : 0.0) + (i >= 43 ? 100.0 : 0.0);  // time_s
+    v(i, 1) = 1000.0 + static_cast<double>(i);  // x_m names its row
+    v(i, 2) = std::sin(0.1 * static_cast<double>(i));
+  }
+  const Table t({"time_s", "x_m", "y_n"}, v);
+  const Dataset d = BuildDataset(t, Options("all", "x_m@0,4"));
+  EXPECT_EQ(d.max_delay, 4);
+  EXPECT_EQ(d.rows_without_history, 4 + 3 + 4);
+  EXPECT_EQ(static_cast<Eigen::Index>(d.rows.size()), n - 11);
+  EXPECT_EQ(d.rows_straddling_splits, 0);
+  // First samples: run 0 at row 4, run 2 (rows 43..79) at row 47; nothing from rows 40..42.
+  ASSERT_FALSE(d.rows.empty());
+  EXPECT_EQ(d.rows.front(), 4);
+  EXPECT_DOUBLE_EQ(d.features(1, 0), 1000.0);  // x_m@4 of row 4 is row 0
+  for (std::size_t k = 0; k < d.rows.size(); ++k) {
+    EXPECT_FALSE(d.rows[k] >= 40 && d.rows[k] < 47) << "row " << d.rows[k];
+  }
+  const auto first_of_last_run = std::find(d.rows.begin(), d.rows.end(), Eigen::Index{47});
+  ASSERT_NE(first_of_last_run, d.rows.end());
+  EXPECT_DOUBLE_EQ(d.features(1, first_of_last_run - d.rows.begin()), 1043.0);
+  // BuildFeatures (what predict uses) applies the same rule.
+  const Features f = BuildFeatures(t, ParseInputList("x_m@0,4"), {});
+  EXPECT_EQ(f.rows, d.rows);
 }
 
 TEST(BuildFeatures, UsesEveryRowWithFullHistory) {
