@@ -1,6 +1,7 @@
 #include "propsense/train/atomic_file.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -222,12 +223,66 @@ void OutputFiles::Stage(const std::string& path, std::string_view content) {
 }
 
 void OutputFiles::Commit() {
-  // Renames cannot all be one atomic step; each one is, and all temporaries exist first.
-  while (!staged_.empty()) {
-    const Staged s = staged_.front();
-    staged_.erase(staged_.begin());
-    RenameInto(s.temporary, s.path);
+  // Each rename is atomic, the set is not: the previous version of every existing target is
+  // kept as a hard link until all renames succeeded, so a failing rename k puts targets 0..k-1
+  // back. SIGINT/SIGTERM wait until the set is whole (blocked, then delivered on return).
+  sigset_t termination_signals, previous_mask;
+  sigemptyset(&termination_signals);
+  sigaddset(&termination_signals, SIGINT);
+  sigaddset(&termination_signals, SIGTERM);
+  const bool masked = ::pthread_sigmask(SIG_BLOCK, &termination_signals, &previous_mask) == 0;
+  struct Committed {
+    std::string path, backup;  // backup empty and !existed: the target was new
+    bool existed = false;
+  };
+  std::vector<Committed> committed;
+  auto restore_mask = [&] {
+    if (masked) ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
+  };
+  try {
+    while (!staged_.empty()) {
+      const Staged s = staged_.front();
+      std::string backup;
+      struct stat existing {};
+      const bool existed = ::lstat(s.path.c_str(), &existing) == 0;
+      if (existed && S_ISREG(existing.st_mode)) {
+        backup = s.path + ".bak." + std::to_string(::getpid()) + "." +
+                 std::to_string(committed.size());
+        if (::link(s.path.c_str(), backup.c_str()) != 0) backup.clear();  // cannot be restored
+      }
+      staged_.erase(staged_.begin());
+      try {
+        RenameInto(s.temporary, s.path);
+      } catch (const RunError& e) {
+        if (!backup.empty()) std::remove(backup.c_str());
+        bool restored = true;
+        for (auto c = committed.rbegin(); c != committed.rend(); ++c) {
+          const bool ok =
+              !c->backup.empty() ? std::rename(c->backup.c_str(), c->path.c_str()) == 0
+              : c->existed       ? false  // replaced, and no link to its old version was possible
+                                 : std::remove(c->path.c_str()) == 0;
+          restored = restored && ok;
+        }
+        std::string names;
+        for (const Committed& c : committed) names += (names.empty() ? "'" : ", '") + c.path + "'";
+        std::string message = e.what();
+        if (!committed.empty()) {
+          message += restored ? "; the outputs written before it (" + names + ") were put back"
+                              : "; the outputs written before it (" + names +
+                                    ") could not all be put back";
+        }
+        throw RunError(message);
+      }
+      committed.push_back({s.path, backup, existed});
+    }
+  } catch (...) {
+    restore_mask();
+    throw;
   }
+  for (const Committed& c : committed) {
+    if (!c.backup.empty()) std::remove(c.backup.c_str());
+  }
+  restore_mask();
 }
 
 namespace {

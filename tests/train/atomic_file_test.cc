@@ -95,6 +95,42 @@ TEST_F(Files, OutputSetIsAllOrNothing) {
   EXPECT_TRUE(NoTemporaries());
 }
 
+// A rename that fails part-way through the set (the second target is a non-empty folder, which
+// rename(2) cannot replace) puts the first target back: its old content, no new file created,
+// no temporary or backup left, and the message names the failing file and the rollback.
+TEST_F(Files, OutputSetRollsBackWhenALaterRenameFails) {
+  Write("model.json", "old");
+  fs::create_directories(dir_ / "record.csv" / "inside");
+  OutputFiles set;
+  set.Stage(Path("model.json"), "new");
+  set.Stage(Path("new.txt"), "created");
+  set.Stage(Path("record.csv"), "r");
+  std::string message;
+  try {
+    set.Commit();
+  } catch (const RunError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("record.csv"), std::string::npos) << message;
+  EXPECT_NE(message.find("were put back"), std::string::npos) << message;
+  EXPECT_EQ(ReadFileToString(Path("model.json")), "old");
+  EXPECT_FALSE(fs::exists(dir_ / "new.txt"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "record.csv" / "inside"));
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+    EXPECT_EQ(name.find(".bak."), std::string::npos) << name;
+  }
+  // A successful set leaves no backup of the replaced target.
+  OutputFiles again;
+  again.Stage(Path("model.json"), "newer");
+  again.Commit();
+  EXPECT_EQ(ReadFileToString(Path("model.json")), "newer");
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".bak."), std::string::npos);
+  }
+}
+
 std::string CheckError(const std::vector<NamedPath>& in, const std::vector<NamedPath>& out) {
   try {
     CheckOutputPaths(in, out);
