@@ -23,6 +23,18 @@ TEST(JsonText, OutOfRangeNumberNamesLineColumnAndKeyPath) {
   EXPECT_EQ(ParseError("[-1e309]").substr(0, 15), "f.json:1:2: [0]");
 }
 
+// 1e-400 would read as 0: refused at the literal (first occurrence as a whole token, not
+// inside 11e-400), naming its key path; a subnormal and a written zero are kept.
+TEST(JsonText, UnderflowingNumberIsRefusedWhereItIs) {
+  EXPECT_EQ(ParseError("{\n \"x\": 11e-4000,\n \"y\": [0.5, 1e-400]\n}"),
+            "f.json:2:7: x: number '11e-4000' is too small (it would read as 0), expected 0 or "
+            "a number of magnitude at least 4.9406564584124654e-324");
+  const std::string e = ParseError("{\"a\": 2, \"b\": {\"c\": [3, -1e-400]}}");
+  EXPECT_EQ(e.rfind("f.json:1:25: b.c[1]: number '-1e-400' is too small", 0), 0u) << e;
+  EXPECT_EQ(Parse("[0.0, 0e-5, -0.0, 5e-324]", "f.json"),
+            nlohmann::json::parse("[0.0, 0e-5, -0.0, 5e-324]"));
+}
+
 TEST(JsonText, SyntaxErrorNamesLineAndColumn) {
   const std::string e = ParseError("{\n \"a\": 1,\n \"b\": tru\n}");
   EXPECT_EQ(e.rfind("f.json:3:", 0), 0u) << e;

@@ -39,9 +39,11 @@ void MultiplyByDerivative(Activation activation, const Eigen::Ref<const Matrix>&
 // form (S. L. Moshier) after reduction -2|x| = n ln2 + r, arranged so that one division per
 // element suffices and small |x| keeps full relative accuracy (libtrain/src/internal/
 // tanh_kernel.inc). SSE2, AVX2+FMA and AVX-512F kernels are chosen at start-up (the FMA ones may
-// differ from SSE2 by a few ulp; results are deterministic on a given CPU). Stated accuracy: within kFastTanhMaxUlp units in the last place of
-// std::tanh over the whole double range (tested in activation_test.cc; a 4M-point sweep of
-// [0, 20] measured max 4.0, 99.99 % below 3); exactly +-1 for |x| >~ 19.1; -0 and NaN propagate.
+// differ from SSE2 by a few ulp; results are deterministic on a given CPU). Accuracy: a
+// first-order rounding analysis bounds the error by 8 ulp of the true tanh (tested against
+// tanhl; measured max 3.4). kFastTanhMaxUlp is the empirical spec against std::tanh (itself up
+// to ~2 ulp off; a 4M-point sweep of [0, 20] measured max 4.0, 99.99 % below 3), kept as a
+// regression alarm (activation_test.cc). Exactly +-1 for |x| >~ 19.1; -0 and NaN propagate.
 inline constexpr double kFastTanhMaxUlp = 4.0;
 void FastTanh(double* values, Eigen::Index count);
 double FastTanh(double x);

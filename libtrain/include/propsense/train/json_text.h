@@ -65,6 +65,13 @@ class PathTrackingBuilder {
   bool number_integer(json::number_integer_t v) { return Scalar(dom_.number_integer(v)); }
   bool number_unsigned(json::number_unsigned_t v) { return Scalar(dom_.number_unsigned(v)); }
   bool number_float(json::number_float_t v, const json::string_t& s) {
+    // A literal with a non-zero digit that reads as 0 (1e-400) underflowed: refused, as the CSV
+    // reader does; subnormal values are kept.
+    if (v == 0.0 && HasNonZeroMantissa(s)) {
+      underflow_token = s;
+      underflow_path = Path();
+      return false;
+    }
     return Scalar(dom_.number_float(v, s));
   }
   bool string(json::string_t& v) { return Scalar(dom_.string(v)); }
@@ -116,6 +123,7 @@ class PathTrackingBuilder {
 
   std::optional<std::size_t> error_position;
   std::string error_token, error_what, error_path;
+  std::string underflow_token, underflow_path;  // set when a number underflowed to 0
   int error_id = 0;
 
  private:
@@ -124,6 +132,13 @@ class PathTrackingBuilder {
     std::size_t count;
     std::string key;
   };
+  static bool HasNonZeroMantissa(const std::string& literal) {
+    for (const char c : literal) {
+      if (c == 'e' || c == 'E') break;
+      if (c >= '1' && c <= '9') return true;
+    }
+    return false;
+  }
   bool Scalar(bool ok) {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
     return ok;
@@ -142,6 +157,34 @@ inline nlohmann::json Parse(std::string_view text, const std::string& file) {
   const bool ok = nlohmann::json::sax_parse(text.begin(), text.end(), &builder,
                                             nlohmann::json::input_format_t::json, false);
   if (ok && !builder.error_position) return root;
+  if (!builder.underflow_token.empty()) {
+    // The SAX interface gives no position for a value: the first occurrence of the literal as a
+    // whole token is where it starts.
+    const std::string& token = builder.underflow_token;
+    auto is_number_char = [](char c) {
+      return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '-' || c == '+';
+    };
+    std::size_t at = text.find(token);
+    while (at != std::string_view::npos &&
+           ((at > 0 && is_number_char(text[at - 1])) ||
+            (at + token.size() < text.size() && is_number_char(text[at + token.size()])))) {
+      at = text.find(token, at + 1);
+    }
+    std::size_t line = 1, column = 1;
+    for (std::size_t k = 0; at != std::string_view::npos && k < at; ++k) {
+      if (text[k] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string where = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+    if (!builder.underflow_path.empty()) where += builder.underflow_path + ": ";
+    throw InputError(where + "number '" + token +
+                     "' is too small (it would read as 0), expected 0 or a number of magnitude "
+                     "at least 4.9406564584124654e-324");
+  }
   // nlohmann reports the position after the offending character (a number: after its last
   // digit and the character that ended it); name where the token starts instead.
   std::size_t position = builder.error_position.value_or(text.size());
