@@ -14,6 +14,9 @@ option(PROPSENSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(PROPSENSE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PROPSENSE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(PROPSENSE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Portable by default: the SIMD kernels and OpenBLAS choose the instruction set at run time.
+# PROPSENSE_NATIVE builds everything for this machine's CPU only (-march=native).
+option(PROPSENSE_NATIVE "Build for this machine's CPU only (-march=native)" OFF)
 
 find_program(PROPSENSE_CCACHE ccache)
 if(PROPSENSE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -30,6 +33,10 @@ find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+include(PropsenseBlas)
+if(PROPSENSE_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 if(PROPSENSE_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
@@ -45,6 +52,10 @@ endif()
 configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/propsense/version.h @ONLY)
 
 add_subdirectory(libtrain)
+propsense_use_blas(propsense_train)
+if(TARGET propsense_train_nomalloc)
+  propsense_use_blas(propsense_train_nomalloc)
+endif()
 add_subdirectory(libplant)
 add_subdirectory(apps)
 

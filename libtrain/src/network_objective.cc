@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 
+#include "internal/blas.h"
 #include "internal/network_kernels.h"
 #include "propsense/train/error.h"
 
@@ -75,24 +78,46 @@ bool SetNetworkKernelForTesting(int kernel) {
   return true;
 }
 
-namespace {
+bool NetworkObjectiveHasBlas() { return internal::kHaveBlas; }
+std::string NetworkObjectiveBlasName() { return internal::BlasName(); }
 
-using ConstMap = Eigen::Map<const Matrix>;
-using MutableMap = Eigen::Map<Matrix>;
+namespace {
 
 // Eigen keeps GEMM packing buffers on the stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB);
 // blocks of samples are sized so that (widest layer) x (block) doubles stay well below it, which
-// also keeps a block's activations in L2 cache.
+// also keeps a block's activations in L2 cache. The Eigen normal-equation path keeps its Jacobian
+// slices this small for the same reason (no heap allocation inside rankUpdate).
 constexpr Eigen::Index kBlockDoubles = 8192;  // 64 KiB
+// The BLAS path's Jacobian slices: dsyrk reaches its peak for inner dimensions of a few hundred
+// (its own packing makes the slice's size in cache secondary); 2 MiB per chunk.
+constexpr Eigen::Index kBlasJacobianDoubles = 262144;
+
+int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 }  // namespace
 
 NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                                    double regularization)
+    : NetworkObjective(spec, std::move(inputs), std::move(targets),
+                       NetworkObjectiveOptions{regularization, 1, true, StartStdThread}) {}
+
+NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
+                                   const NetworkObjectiveOptions& options)
     : spec_(spec),
       inputs_(std::move(inputs)),
       targets_(std::move(targets)),
-      regularization_(regularization) {
+      regularization_(options.regularization),
+      use_blas_(options.use_blas && internal::kHaveBlas),
+      start_thread_(options.start_thread ? options.start_thread : StartStdThread) {
+  if (options.threads < 0) {
+    throw InputError("network objective: threads must be >= 0 (0 = every hardware thread), got " +
+                     std::to_string(options.threads));
+  }
+  threads_ = options.threads == 0 ? HardwareThreads() : options.threads;
+  Initialize();
+}
+
+void NetworkObjective::Initialize() {
   std::string error;
   if (!spec_.IsValid(&error)) throw InputError("network spec: " + error);
   if (inputs_.rows() != spec_.num_inputs) {
@@ -114,6 +139,7 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
     throw InputError("network objective: regularization must be in [0, 1], got " +
                      std::to_string(regularization_));
   }
+  if (use_blas_) internal::UseOneBlasThread();
   layout_ = ComputeLayout(spec_);
   num_parameters_ = spec_.num_parameters();
   inputs_t_ = inputs_.transpose();
@@ -122,31 +148,59 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
   Eigen::Index widest = spec_.num_inputs;
   for (const LayerLayout& layer : layout_) widest = std::max<Eigen::Index>(widest, layer.rows);
   // A multiple of 8 samples, so only the last block has a scalar tail for any vector width.
-  AllocateWorkspace(std::clamp<Eigen::Index>(kBlockDoubles / widest / 8 * 8, 8, 1024));
+  const Eigen::Index block = std::clamp<Eigen::Index>(kBlockDoubles / widest / 8 * 8, 8, 1024);
+  const Eigen::Index per_sample = num_parameters_ * spec_.num_outputs;
+  Eigen::Index jacobian_block = std::max<Eigen::Index>(1, kBlockDoubles / per_sample);
+  if (use_blas_) {
+    // A multiple of the forward block, so that every slice but the last is made of full blocks.
+    jacobian_block = std::max<Eigen::Index>(1, kBlasJacobianDoubles / per_sample);
+    if (jacobian_block > block) jacobian_block = jacobian_block / block * block;
+  }
+  AllocateWorkspace(block, jacobian_block);
 }
 
 void NetworkObjective::set_block_size(Eigen::Index samples) {
   if (samples < 1) {
     throw InputError("network objective: block size must be >= 1, got " + std::to_string(samples));
   }
-  AllocateWorkspace(samples);
+  AllocateWorkspace(samples, jacobian_block_size_);
 }
 
-void NetworkObjective::AllocateWorkspace(Eigen::Index block_size) {
-  block_size_ = std::min(block_size, inputs_.cols());
-  const Eigen::Index jacobian_columns =
-      std::max<Eigen::Index>(1, kBlockDoubles / (num_parameters_ * spec_.num_outputs));
-  jacobian_block_size_ = std::min(jacobian_columns, block_size_);
-  activations_.clear();
-  deltas_.clear();
-  for (const LayerLayout& layer : layout_) {
-    activations_.emplace_back(block_size_, layer.rows);
-    deltas_.emplace_back(block_size_, layer.rows);
+void NetworkObjective::set_jacobian_block_size(Eigen::Index samples) {
+  if (samples < 1) {
+    throw InputError("network objective: Jacobian block size must be >= 1, got " +
+                     std::to_string(samples));
   }
-  error_.resize(block_size_, spec_.num_outputs);
-  gradient_.resize(num_parameters_);
-  jacobian_.resize(spec_.num_outputs * jacobian_block_size_, num_parameters_);
-  flat_error_.resize(spec_.num_outputs * jacobian_block_size_);
+  AllocateWorkspace(block_size_, samples);
+}
+
+void NetworkObjective::set_threads(int threads) {
+  if (threads < 0) {
+    throw InputError("network objective: threads must be >= 0 (0 = every hardware thread), got " +
+                     std::to_string(threads));
+  }
+  threads_ = threads == 0 ? HardwareThreads() : threads;
+  AllocateWorkspace(block_size_, jacobian_block_size_);
+}
+
+void NetworkObjective::AllocateWorkspace(Eigen::Index block_size, Eigen::Index jacobian_block_size) {
+  const Eigen::Index n = inputs_.cols();
+  block_size_ = std::min(block_size, n);
+  jacobian_block_size_ = std::min(jacobian_block_size, n);
+  // No more workspaces than chunks can ever be used (each chunk has at least one sample).
+  const std::size_t count = static_cast<std::size_t>(std::min<Eigen::Index>(threads_, n));
+  workspaces_.clear();
+  workspaces_.resize(count);
+  for (Workspace& w : workspaces_) {
+    for (const LayerLayout& layer : layout_) {
+      w.activations.emplace_back(block_size_, layer.rows);
+      w.deltas.emplace_back(block_size_, layer.rows);
+    }
+    w.error.resize(block_size_, spec_.num_outputs);
+    w.gradient.resize(num_parameters_);
+    w.jacobian.resize(spec_.num_outputs * jacobian_block_size_, num_parameters_);
+    w.flat_error.resize(spec_.num_outputs * jacobian_block_size_);
+  }
 }
 
 Eigen::Index NetworkObjective::num_parameters() const { return num_parameters_; }
@@ -157,17 +211,53 @@ Eigen::Index NetworkObjective::num_samples() const { return inputs_.cols(); }
 const Matrix& NetworkObjective::inputs() const { return inputs_; }
 const Matrix& NetworkObjective::targets() const { return targets_; }
 
+int NetworkObjective::Chunks(double work_per_sample) const {
+  const double n = static_cast<double>(inputs_.cols());
+  const double worth = std::floor(n * work_per_sample / kMinWorkPerChunk);
+  const int by_work = worth >= static_cast<double>(threads_) ? threads_
+                                                             : std::max(1, static_cast<int>(worth));
+  return std::min<int>(by_work, static_cast<int>(workspaces_.size()));
+}
+
+// Chunk c covers samples [c n / chunks, (c + 1) n / chunks): fixed by the chunk count alone, so
+// which thread ran it (or whether its thread started at all) cannot change the result.
+template <typename Body>
+void NetworkObjective::RunChunks(int chunks, const Body& body) {
+  const Eigen::Index n = inputs_.cols();
+  auto range = [n, chunks](int c, Eigen::Index* begin, Eigen::Index* end) {
+    *begin = n * c / chunks;
+    *end = n * (c + 1) / chunks;
+  };
+  last_chunks_ = chunks;
+  last_thread_start_failed_ = false;
+  if (chunks == 1) {
+    body(0, Eigen::Index{0}, n);
+    return;
+  }
+  const ParallelForReport report = ParallelFor(
+      chunks, chunks,
+      [&](int c) {
+        Eigen::Index begin = 0;
+        Eigen::Index end = 0;
+        range(c, &begin, &end);
+        body(c, begin, end);
+      },
+      start_thread_);
+  last_thread_start_failed_ = report.start_failed;
+}
+
 // Internally a block's values are stored neuron by neuron (block_size_ x rows, column-major), so
 // the SIMD kernels run across samples; the transposed copies inputs_t_ / targets_t_ (samples x
 // features) give the same layout for the data. Element-wise steps run column by column.
-void NetworkObjective::Forward(const double* x, Eigen::Index begin, Eigen::Index count) {
+void NetworkObjective::Forward(Workspace& w, const double* x, Eigen::Index begin,
+                               Eigen::Index count) const {
   const internal::DenseKernels& k = internal::SelectedDenseKernels();
   const Eigen::Index n = inputs_t_.rows();
   const double* input = inputs_t_.data() + begin;
   for (std::size_t l = 0; l < layout_.size(); ++l) {
     const LayerLayout& layer = layout_[l];
-    double* out = activations_[l].data();
-    const double* in = l == 0 ? input : activations_[l - 1].data();
+    double* out = w.activations[l].data();
+    const double* in = l == 0 ? input : w.activations[l - 1].data();
     const Eigen::Index in_stride = l == 0 ? n : block_size_;
     k.dense(x + layer.offset, 1, layer.rows, x + layer.bias_offset(), layer.rows, layer.fan_in,
             in, in_stride, out, block_size_, count, false);
@@ -185,49 +275,50 @@ void NetworkObjective::Forward(const double* x, Eigen::Index begin, Eigen::Index
   }
 }
 
-double NetworkObjective::BlockError(Eigen::Index begin, Eigen::Index count) {
+double NetworkObjective::BlockError(Workspace& w, Eigen::Index begin, Eigen::Index count) const {
   double sse = 0.0;
   for (Eigen::Index k = 0; k < spec_.num_outputs; ++k) {
-    Eigen::Map<Vector> e(error_.col(k).data(), count);
-    e = activations_.back().col(k).head(count) - targets_t_.col(k).segment(begin, count);
+    Eigen::Map<Vector> e(w.error.col(k).data(), count);
+    e = w.activations.back().col(k).head(count) - targets_t_.col(k).segment(begin, count);
     sse += e.squaredNorm();
   }
   return sse;
 }
 
-void NetworkObjective::OutputDeltas(Eigen::Index count) {
+void NetworkObjective::OutputDeltas(Workspace& w, Eigen::Index count) const {
   const Activation activation = layout_.back().activation;
   for (Eigen::Index k = 0; k < spec_.num_outputs; ++k) {
-    deltas_.back().col(k).head(count) = error_.col(k).head(count);
-    MultiplyByDerivative(activation, activations_.back().col(k).data(),
-                         deltas_.back().col(k).data(), count);
+    w.deltas.back().col(k).head(count) = w.error.col(k).head(count);
+    MultiplyByDerivative(activation, w.activations.back().col(k).data(),
+                         w.deltas.back().col(k).data(), count);
   }
 }
 
-void NetworkObjective::PropagateDelta(const double* x, std::size_t layer_index,
-                                      Eigen::Index count) {
+void NetworkObjective::PropagateDelta(Workspace& w, const double* x, std::size_t layer_index,
+                                      Eigen::Index count) const {
   const internal::DenseKernels& k = internal::SelectedDenseKernels();
   const LayerLayout& layer = layout_[layer_index];
   const LayerLayout& below = layout_[layer_index - 1];
-  double* delta_below = deltas_[layer_index - 1].data();
+  double* delta_below = w.deltas[layer_index - 1].data();
   // delta_below_i = sum_j W(j, i) delta_j, i.e. W^T with steps (rows, 1).
   k.dense(x + layer.offset, layer.rows, 1, nullptr, below.rows, layer.rows,
-          deltas_[layer_index].data(), block_size_, delta_below, block_size_, count, false);
+          w.deltas[layer_index].data(), block_size_, delta_below, block_size_, count, false);
   for (int i = 0; i < below.rows; ++i) {
-    MultiplyByDerivative(below.activation, activations_[layer_index - 1].data() + i * block_size_,
+    MultiplyByDerivative(below.activation,
+                         w.activations[layer_index - 1].data() + i * block_size_,
                          delta_below + i * block_size_, count);
   }
 }
 
-void NetworkObjective::Backward(const double* x, Eigen::Index begin, Eigen::Index count,
-                                double* gradient) {
+void NetworkObjective::Backward(Workspace& w, const double* x, Eigen::Index begin,
+                                Eigen::Index count, double* gradient) const {
   const internal::DenseKernels& k = internal::SelectedDenseKernels();
   const Eigen::Index n = inputs_t_.rows();
   const double* input = inputs_t_.data() + begin;
   for (std::size_t l = layout_.size(); l-- > 0;) {
     const LayerLayout& layer = layout_[l];
-    const double* delta = deltas_[l].data();
-    const double* previous = l == 0 ? input : activations_[l - 1].data();
+    const double* delta = w.deltas[l].data();
+    const double* previous = l == 0 ? input : w.activations[l - 1].data();
     const Eigen::Index previous_stride = l == 0 ? n : block_size_;
     k.outer(delta, block_size_, layer.rows, previous, previous_stride, layer.fan_in, count,
             gradient + layer.offset, gradient + layer.bias_offset());
@@ -235,24 +326,39 @@ void NetworkObjective::Backward(const double* x, Eigen::Index begin, Eigen::Inde
       k.outer(delta, block_size_, layer.rows, input, n, layer.shortcut_columns, count,
               gradient + layer.shortcut_offset(), nullptr);
     }
-    if (l > 0) PropagateDelta(x, l, count);
+    if (l > 0) PropagateDelta(w, x, l, count);
+  }
+}
+
+void NetworkObjective::GradientChunk(Workspace& w, const double* x, Eigen::Index begin,
+                                     Eigen::Index end, bool with_gradient) const {
+  if (with_gradient) w.gradient.setZero();
+  w.sse = 0.0;
+  for (Eigen::Index b = begin; b < end; b += block_size_) {
+    const Eigen::Index count = std::min(block_size_, end - b);
+    Forward(w, x, b, count);
+    w.sse += BlockError(w, b, count);
+    if (with_gradient) {
+      OutputDeltas(w, count);
+      Backward(w, x, b, count, w.gradient.data());
+    }
   }
 }
 
 bool NetworkObjective::Evaluate(const Eigen::Ref<const Vector>& x, double* cost,
                                 Vector* gradient) {
   const double* w = x.data();
-  const Eigen::Index n = inputs_.cols();
-  if (gradient != nullptr) gradient_.setZero();
-  double sse = 0.0;
-  for (Eigen::Index begin = 0; begin < n; begin += block_size_) {
-    const Eigen::Index count = std::min(block_size_, n - begin);
-    Forward(w, begin, count);
-    sse += BlockError(begin, count);
-    if (gradient != nullptr) {
-      OutputDeltas(count);
-      Backward(w, begin, count, gradient_.data());
-    }
+  const bool with_gradient = gradient != nullptr;
+  const int chunks = Chunks(static_cast<double>(num_parameters_));
+  RunChunks(chunks, [&](int c, Eigen::Index begin, Eigen::Index end) {
+    GradientChunk(workspaces_[static_cast<std::size_t>(c)], w, begin, end, with_gradient);
+  });
+  // Fixed-order reduction over chunks.
+  double sse = workspaces_[0].sse;
+  for (int c = 1; c < chunks; ++c) sse += workspaces_[static_cast<std::size_t>(c)].sse;
+  Vector& sum = workspaces_[0].gradient;
+  if (with_gradient) {
+    for (int c = 1; c < chunks; ++c) sum += workspaces_[static_cast<std::size_t>(c)].gradient;
   }
   const double m = static_cast<double>(num_residuals());
   const double p = static_cast<double>(num_parameters_);
@@ -261,12 +367,12 @@ bool NetworkObjective::Evaluate(const Eigen::Ref<const Vector>& x, double* cost,
   const double msw = r > 0.0 ? x.squaredNorm() / p : 0.0;
   // MATLAB performParam.regularization: perf = (1 - r) mse + r msw.
   *cost = (1.0 - r) * last_mse_ + r * msw;
-  if (gradient != nullptr) {
+  if (with_gradient) {
     if (gradient->size() != num_parameters_) gradient->resize(num_parameters_);
     if (r > 0.0) {
-      gradient->noalias() = (2.0 * (1.0 - r) / m) * gradient_ + (2.0 * r / p) * x;
+      gradient->noalias() = (2.0 * (1.0 - r) / m) * sum + (2.0 * r / p) * x;
     } else {
-      gradient->noalias() = (2.0 / m) * gradient_;
+      gradient->noalias() = (2.0 / m) * sum;
     }
     if (!gradient->allFinite()) return false;
   }
@@ -279,87 +385,130 @@ bool NetworkObjective::EvaluateSample(const Eigen::Ref<const Vector>& x, Eigen::
     throw InputError("network objective: sample " + std::to_string(sample) +
                      " is outside [0, " + std::to_string(inputs_.cols()) + ")");
   }
+  Workspace& ws = workspaces_[0];
   const double* w = x.data();
-  Forward(w, sample, 1);
-  const double se = BlockError(sample, 1);
+  Forward(ws, w, sample, 1);
+  const double se = BlockError(ws, sample, 1);
   const double m = static_cast<double>(spec_.num_outputs);
   const double p = static_cast<double>(num_parameters_);
   const double r = regularization_;
   const double msw = r > 0.0 ? x.squaredNorm() / p : 0.0;
   *cost = (1.0 - r) * se / m + r * msw;
   if (gradient != nullptr) {
-    gradient_.setZero();
-    OutputDeltas(1);
-    Backward(w, sample, 1, gradient_.data());
+    ws.gradient.setZero();
+    OutputDeltas(ws, 1);
+    Backward(ws, w, sample, 1, ws.gradient.data());
     if (gradient->size() != num_parameters_) gradient->resize(num_parameters_);
     if (r > 0.0) {
-      gradient->noalias() = (2.0 * (1.0 - r) / m) * gradient_ + (2.0 * r / p) * x;
+      gradient->noalias() = (2.0 * (1.0 - r) / m) * ws.gradient + (2.0 * r / p) * x;
     } else {
-      gradient->noalias() = (2.0 / m) * gradient_;
+      gradient->noalias() = (2.0 / m) * ws.gradient;
     }
     if (!gradient->allFinite()) return false;
   }
   return std::isfinite(*cost);
 }
 
+void NetworkObjective::NormalEquationsChunk(Workspace& w, const double* x, Eigen::Index begin,
+                                            Eigen::Index end, double* jt_j,
+                                            double* jt_r) const {
+  const Eigen::Index outputs = spec_.num_outputs;
+  const Eigen::Index np = num_parameters_;
+  const Eigen::Index nt = inputs_t_.rows();
+  const Eigen::Index ld = w.jacobian.rows();
+  using Column = Eigen::Map<const Eigen::ArrayXd>;
+  w.sse = 0.0;
+  for (Eigen::Index slice = begin; slice < end; slice += jacobian_block_size_) {
+    const Eigen::Index slice_count = std::min(jacobian_block_size_, end - slice);
+    // The slice is made of forward blocks; block b's rows are outputs * (b - slice) + k * count
+    // + s for output k and sample s of the block.
+    for (Eigen::Index b = slice; b < slice + slice_count; b += block_size_) {
+      const Eigen::Index count = std::min(block_size_, slice + slice_count - b);
+      const Eigen::Index row0 = outputs * (b - slice);
+      Forward(w, x, b, count);
+      w.sse += BlockError(w, b, count);
+      const double* input = inputs_t_.data() + b;
+      // One back-propagation per output k gives the Jacobian rows d y_k(s) / d w for all
+      // samples s of the block.
+      for (Eigen::Index k = 0; k < outputs; ++k) {
+        const Eigen::Index row = row0 + k * count;
+        for (Eigen::Index o = 0; o < outputs; ++o) {
+          if (o == k) {
+            w.deltas.back().col(o).head(count).setOnes();
+            MultiplyByDerivative(layout_.back().activation, w.activations.back().col(o).data(),
+                                 w.deltas.back().col(o).data(), count);
+          } else {
+            w.deltas.back().col(o).head(count).setZero();
+          }
+        }
+        for (std::size_t l = layout_.size(); l-- > 0;) {
+          const LayerLayout& layer = layout_[l];
+          const double* previous = l == 0 ? input : w.activations[l - 1].data();
+          const Eigen::Index previous_stride = l == 0 ? nt : block_size_;
+          for (int j = 0; j < layer.rows; ++j) {
+            const Column delta(w.deltas[l].data() + j * block_size_, count);
+            for (int i = 0; i < layer.fan_in; ++i) {
+              w.jacobian.col(layer.offset + j + Eigen::Index{i} * layer.rows)
+                  .segment(row, count)
+                  .array() = delta * Column(previous + i * previous_stride, count);
+            }
+            w.jacobian.col(layer.bias_offset() + j).segment(row, count).array() = delta;
+            for (int i = 0; i < layer.shortcut_columns; ++i) {
+              w.jacobian.col(layer.shortcut_offset() + j + Eigen::Index{i} * layer.rows)
+                  .segment(row, count)
+                  .array() = delta * Column(input + i * nt, count);
+            }
+          }
+          if (l > 0) PropagateDelta(w, x, l, count);
+        }
+        w.flat_error.segment(row, count) = w.error.col(k).head(count);
+      }
+    }
+    const Eigen::Index rows = outputs * slice_count;
+    if (use_blas_) {
+      internal::SymmetricRankUpdate(np, rows, w.jacobian.data(), ld, jt_j, np);
+      internal::TransposedProductAdd(rows, np, w.jacobian.data(), ld, w.flat_error.data(), jt_r);
+    } else {
+      const Eigen::Map<const Matrix, 0, Eigen::OuterStride<>> jacobian(
+          w.jacobian.data(), rows, np, Eigen::OuterStride<>(ld));
+      Eigen::Map<Vector>(jt_r, np).noalias() += jacobian.transpose() * w.flat_error.head(rows);
+      Eigen::Map<Matrix>(jt_j, np, np).selfadjointView<Eigen::Lower>().rankUpdate(
+          jacobian.transpose());
+    }
+  }
+}
+
 bool NetworkObjective::EvaluateNormalEquations(const Eigen::Ref<const Vector>& x,
                                                double* sum_squared_residuals, Vector* jt_r,
                                                Matrix* jt_j) {
   const double* w = x.data();
-  const Eigen::Index n = inputs_.cols();
-  const Eigen::Index outputs = spec_.num_outputs;
   const Eigen::Index np = num_parameters_;
-  const Eigen::Index nt = inputs_t_.rows();
   if (jt_r->size() != np) jt_r->resize(np);
   if (jt_j->rows() != np || jt_j->cols() != np) jt_j->resize(np, np);
-  jt_r->setZero();
-  jt_j->setZero();
-  double sse = 0.0;
-  using Column = Eigen::Map<const Eigen::ArrayXd>;
-  for (Eigen::Index begin = 0; begin < n; begin += jacobian_block_size_) {
-    const Eigen::Index count = std::min(jacobian_block_size_, n - begin);
-    const Eigen::Index rows = outputs * count;
-    Forward(w, begin, count);
-    sse += BlockError(begin, count);
-    const double* input = inputs_t_.data() + begin;
-    // One back-propagation per output k gives the Jacobian rows d y_k(s) / d w for all samples s
-    // of the block, stored as rows k * count + s of jacobian_.
-    for (Eigen::Index k = 0; k < outputs; ++k) {
-      for (Eigen::Index o = 0; o < outputs; ++o) {
-        if (o == k) {
-          deltas_.back().col(o).head(count).setOnes();
-          MultiplyByDerivative(layout_.back().activation, activations_.back().col(o).data(),
-                               deltas_.back().col(o).data(), count);
-        } else {
-          deltas_.back().col(o).head(count).setZero();
-        }
-      }
-      for (std::size_t l = layout_.size(); l-- > 0;) {
-        const LayerLayout& layer = layout_[l];
-        const double* previous = l == 0 ? input : activations_[l - 1].data();
-        const Eigen::Index previous_stride = l == 0 ? nt : block_size_;
-        for (int j = 0; j < layer.rows; ++j) {
-          const Column delta(deltas_[l].data() + j * block_size_, count);
-          for (int i = 0; i < layer.fan_in; ++i) {
-            jacobian_.col(layer.offset + j + Eigen::Index{i} * layer.rows)
-                .segment(k * count, count)
-                .array() = delta * Column(previous + i * previous_stride, count);
-          }
-          jacobian_.col(layer.bias_offset() + j).segment(k * count, count).array() = delta;
-          for (int i = 0; i < layer.shortcut_columns; ++i) {
-            jacobian_.col(layer.shortcut_offset() + j + Eigen::Index{i} * layer.rows)
-                .segment(k * count, count)
-                .array() = delta * Column(input + i * nt, count);
-          }
-        }
-        if (l > 0) PropagateDelta(w, l, count);
-      }
-      flat_error_.segment(k * count, count) = error_.col(k).head(count);
-    }
-    const Eigen::Map<const Matrix, 0, Eigen::OuterStride<>> jacobian(
-        jacobian_.data(), rows, np, Eigen::OuterStride<>(jacobian_.rows()));
-    jt_r->noalias() += jacobian.transpose() * flat_error_.head(rows);
-    jt_j->selfadjointView<Eigen::Lower>().rankUpdate(jacobian.transpose());
+  const double p_work = static_cast<double>(np);
+  const int chunks = Chunks(static_cast<double>(spec_.num_outputs) * (p_work * p_work + 8.0 * p_work));
+  // Chunk 0 accumulates into the outputs; the others into their own accumulators (sized on
+  // first use: only multi-threaded normal equations need them).
+  for (int c = 1; c < chunks; ++c) {
+    Workspace& ws = workspaces_[static_cast<std::size_t>(c)];
+    if (ws.jt_j.rows() != np) ws.jt_j.resize(np, np);
+    if (ws.jt_r.size() != np) ws.jt_r.resize(np);
+  }
+  RunChunks(chunks, [&](int c, Eigen::Index begin, Eigen::Index end) {
+    Workspace& ws = workspaces_[static_cast<std::size_t>(c)];
+    double* jj = c == 0 ? jt_j->data() : ws.jt_j.data();
+    double* jr = c == 0 ? jt_r->data() : ws.jt_r.data();
+    Eigen::Map<Matrix>(jj, np, np).triangularView<Eigen::Lower>().setZero();
+    Eigen::Map<Vector>(jr, np).setZero();
+    NormalEquationsChunk(ws, w, begin, end, jj, jr);
+  });
+  // Fixed-order reduction over chunks (lower triangles only).
+  double sse = workspaces_[0].sse;
+  for (int c = 1; c < chunks; ++c) {
+    const Workspace& ws = workspaces_[static_cast<std::size_t>(c)];
+    sse += ws.sse;
+    *jt_r += ws.jt_r;
+    jt_j->triangularView<Eigen::Lower>() += ws.jt_j;
   }
   // Mirror the lower triangle into the upper one.
   for (Eigen::Index j = 1; j < np; ++j) {

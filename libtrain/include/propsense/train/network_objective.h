@@ -1,5 +1,6 @@
 #pragma once
 // The mean-squared-error objective of a feed-forward network on a fixed data set.
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -7,8 +8,28 @@
 
 #include "propsense/train/network.h"
 #include "propsense/train/objective.h"
+#include "propsense/train/parallel.h"
 
 namespace propsense::train {
+
+// How one objective evaluates: threads inside one evaluation and the linear-algebra back end of
+// the normal equations.
+struct NetworkObjectiveOptions {
+  // MATLAB performParam.regularization, in [0, 1].
+  double regularization = 0.0;
+  // Threads inside one Evaluate / EvaluateNormalEquations call (the samples are split into this
+  // many fixed contiguous chunks, each reduced in chunk order: the same count gives the same
+  // bits, whether or not every thread could be started). 1 = the calling thread only; 0 = the
+  // hardware's thread count. Fewer chunks are used when a chunk would carry less work than a
+  // thread start costs (kMinWorkPerChunk; a function of the problem's size only, so the result
+  // still depends only on the count asked for and the problem).
+  int threads = 1;
+  // J^T J and J^T e through the BLAS (dsyrk / dgemv on blocks of samples) when the library was
+  // built with it (NetworkObjectiveHasBlas()); false = the Eigen rankUpdate path.
+  bool use_blas = true;
+  // Replaceable for tests (a thread that cannot start leaves its chunk to the others).
+  ThreadStarter start_thread = StartStdThread;
+};
 
 // MSE objective of a network on a fixed data set (samples as columns, already scaled).
 //   cost = (1 - r) * mean((y - t)^2) + r * mean(w^2)   (MATLAB performParam.regularization = r)
@@ -25,8 +46,12 @@ namespace propsense::train {
 //
 // Performance: samples are processed in cache-sized blocks; inside a block values are stored
 // neuron by neuron so that SIMD kernels (SSE2 / AVX2+FMA / AVX-512F, chosen at start-up; see
-// NetworkKernelName) run across samples. bench/bench_gradient measures it. Not thread-safe: one
-// objective per thread (the workspace is per object).
+// NetworkKernelName) run across samples. The normal equations are accumulated from Jacobian
+// slices of about 2 MiB with the BLAS's dsyrk / dgemv (OpenBLAS, which dispatches on the CPU at
+// run time and is told to use one thread, so that our own fixed-order chunk reduction decides the
+// bits), or with Eigen's rankUpdate on slices of 64 KiB. bench/bench_gradient and bench/bench_lm
+// measure it. Not thread-safe: one objective per thread (the workspace is per object); with
+// options.threads > 1 the object runs its own threads inside each call.
 //
 // The workspace is sized once at construction; Evaluate, EvaluateNormalEquations and
 // EvaluateSample allocate nothing (tests/train_nomalloc proves it) provided the output vectors and
@@ -37,6 +62,9 @@ class NetworkObjective final : public LeastSquaresFunction {
   // other, there are no samples, or r is outside [0, 1].
   NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                    double regularization = 0.0);
+  // Also throws InputError when options.threads is negative.
+  NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
+                   const NetworkObjectiveOptions& options);
   Eigen::Index num_parameters() const override;
   Eigen::Index num_residuals() const override;  // outputs x samples
   // gradient may be null (forward pass only).
@@ -62,23 +90,61 @@ class NetworkObjective final : public LeastSquaresFunction {
   // Re-sizes the workspace for blocks of `samples` columns (>= 1; capped at num_samples()).
   // Allocates; for tests and tuning, never needed for correctness.
   void set_block_size(Eigen::Index samples);
+  // Samples per Jacobian slice of the normal equations (>= 1; chosen at construction from the
+  // back end and P). Allocates; for benchmarks and tests.
+  void set_jacobian_block_size(Eigen::Index samples);
+  Eigen::Index jacobian_block_size() const { return jacobian_block_size_; }
+  // Threads inside one evaluation (see NetworkObjectiveOptions::threads). Allocates.
+  void set_threads(int threads);
+  // The chunks (threads) the last evaluation used, and whether a thread start failed in it.
+  int last_chunks() const { return last_chunks_; }
+  bool last_thread_start_failed() const { return last_thread_start_failed_; }
+  // Whether the normal equations go through the BLAS (options.use_blas and built with it).
+  bool uses_blas() const { return use_blas_; }
   // The residual vector whose Jacobian the normal equations describe: (1 - r)^(1/2) (y - t) in
   // sample-major order (outputs of sample 0, then sample 1, ...), followed, when r > 0, by the
   // P pseudo-residuals (r m / P)^(1/2) w. For checks and tests; allocates.
   void Residuals(const Eigen::Ref<const Vector>& x, Vector* residuals) const;
 
  private:
-  void AllocateWorkspace(Eigen::Index block_size);
-  // Forward pass of samples [begin, begin + count) into activations_.
-  void Forward(const double* x, Eigen::Index begin, Eigen::Index count);
-  // Output error of the current block into error_; returns the block's sum of squared errors.
-  double BlockError(Eigen::Index begin, Eigen::Index count);
-  // deltas_.back() = error_ .* f'(outputs).
-  void OutputDeltas(Eigen::Index count);
-  // deltas_[l - 1] = (W_l^T deltas_[l]) .* f'(activations_[l - 1]).
-  void PropagateDelta(const double* x, std::size_t layer, Eigen::Index count);
-  // Back-propagates deltas_.back() and accumulates the unscaled gradient into `gradient`.
-  void Backward(const double* x, Eigen::Index begin, Eigen::Index count, double* gradient);
+  // One chunk's workspace (sized once; the normal-equation accumulators of chunks > 0 on their
+  // first use). Block values are stored neuron by neuron: block_size_ x rows, column-major.
+  struct Workspace {
+    std::vector<Matrix> activations;  // per weight layer: outputs of that layer
+    std::vector<Matrix> deltas;       // per weight layer: d cost / d (pre-activation), unscaled
+    Matrix error;                     // block_size_ x outputs
+    Vector gradient;                  // P, unscaled accumulator
+    Matrix jacobian;                  // (outputs * jacobian_block_size_) x P slice of J
+    Vector flat_error;                // outputs * jacobian_block_size_
+    Matrix jt_j;                      // chunks > 0: this chunk's J^T J (lower triangle)
+    Vector jt_r;                      // chunks > 0: this chunk's J^T e
+    double sse = 0.0;
+  };
+
+  void Initialize();
+  void AllocateWorkspace(Eigen::Index block_size, Eigen::Index jacobian_block_size);
+  // Number of chunks for an evaluation of `work_per_sample` units per sample.
+  int Chunks(double work_per_sample) const;
+  // Runs chunk(c, begin, end) for c < chunks over [begin, end) sample ranges, on threads.
+  template <typename Body>
+  void RunChunks(int chunks, const Body& body);
+  // Forward pass of samples [begin, begin + count) into w.activations.
+  void Forward(Workspace& w, const double* x, Eigen::Index begin, Eigen::Index count) const;
+  // Output error of the current block into w.error; returns the block's sum of squared errors.
+  double BlockError(Workspace& w, Eigen::Index begin, Eigen::Index count) const;
+  // w.deltas.back() = w.error .* f'(outputs).
+  void OutputDeltas(Workspace& w, Eigen::Index count) const;
+  // w.deltas[l - 1] = (W_l^T w.deltas[l]) .* f'(w.activations[l - 1]).
+  void PropagateDelta(Workspace& w, const double* x, std::size_t layer, Eigen::Index count) const;
+  // Back-propagates w.deltas.back() and accumulates the unscaled gradient into `gradient`.
+  void Backward(Workspace& w, const double* x, Eigen::Index begin, Eigen::Index count,
+                double* gradient) const;
+  // Cost (and gradient) sums of samples [begin, end) into w.sse and w.gradient.
+  void GradientChunk(Workspace& w, const double* x, Eigen::Index begin, Eigen::Index end,
+                     bool with_gradient) const;
+  // J^T J (lower triangle) and J^T e of samples [begin, end) accumulated into jt_j / jt_r.
+  void NormalEquationsChunk(Workspace& w, const double* x, Eigen::Index begin, Eigen::Index end,
+                            double* jt_j, double* jt_r) const;
 
   NetworkSpec spec_;
   std::vector<LayerLayout> layout_;
@@ -87,18 +153,16 @@ class NetworkObjective final : public LeastSquaresFunction {
   Matrix inputs_t_;   // samples x inputs (transposed copy for the SIMD kernels)
   Matrix targets_t_;  // samples x outputs
   double regularization_ = 0.0;
+  int threads_ = 1;
+  bool use_blas_ = false;
+  ThreadStarter start_thread_;
   Eigen::Index num_parameters_ = 0;
   Eigen::Index block_size_ = 0;
   Eigen::Index jacobian_block_size_ = 0;
   double last_mse_ = 0.0;
-  // Workspace (sized once).
-  // Block values are stored neuron by neuron: block_size_ x rows, column-major.
-  std::vector<Matrix> activations_;  // per weight layer: outputs of that layer
-  std::vector<Matrix> deltas_;       // per weight layer: d cost / d (pre-activation), unscaled
-  Matrix error_;                     // block_size_ x outputs
-  Vector gradient_;                  // P, unscaled accumulator
-  Matrix jacobian_;                  // (outputs * jacobian_block_size_) x P slice of J
-  Vector flat_error_;                // outputs * jacobian_block_size_
+  int last_chunks_ = 1;
+  bool last_thread_start_failed_ = false;
+  std::vector<Workspace> workspaces_;  // one per chunk (threads_ of them at most)
 };
 
 // The SIMD kernel set the objective uses on this CPU ("sse2", "avx2+fma" or "avx512f"; chosen at
@@ -107,5 +171,14 @@ std::string_view NetworkKernelName();
 // For tests: force kernel set 0 = sse2, 1 = avx2+fma, 2 = avx512f, or -1 = the automatic choice.
 // Returns false (and changes nothing) when this CPU lacks it. Not thread-safe.
 bool SetNetworkKernelForTesting(int kernel);
+
+// Whether this build links a BLAS for the normal equations (CMake option PROPSENSE_BLAS), and its
+// name and CPU kernel ("OpenBLAS 0.3.21 Haswell"; "none").
+bool NetworkObjectiveHasBlas();
+std::string NetworkObjectiveBlasName();
+// Below this many work units per chunk (samples x (P for Evaluate; P^2 + 8 P for the normal
+// equations)) one more thread costs more than it saves (measured by bench/bench_gradient
+// --threads and bench/bench_lm on a 2-core AMD EPYC, 2026; see README's performance section).
+inline constexpr double kMinWorkPerChunk = 4.0e6;
 
 }  // namespace propsense::train
