@@ -99,7 +99,7 @@ int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardwa
 NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                                    double regularization)
     : NetworkObjective(spec, std::move(inputs), std::move(targets),
-                       NetworkObjectiveOptions{regularization, 1, true, StartStdThread}) {}
+                       NetworkObjectiveOptions{regularization, 1, true, kMinWorkPerChunk, StartStdThread}) {}
 
 NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                                    const NetworkObjectiveOptions& options)
@@ -108,10 +108,15 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
       targets_(std::move(targets)),
       regularization_(options.regularization),
       use_blas_(options.use_blas && internal::kHaveBlas),
+      min_work_per_chunk_(options.min_work_per_chunk),
       start_thread_(options.start_thread ? options.start_thread : StartStdThread) {
   if (options.threads < 0) {
     throw InputError("network objective: threads must be >= 0 (0 = every hardware thread), got " +
                      std::to_string(options.threads));
+  }
+  if (!(options.min_work_per_chunk >= 0.0)) {
+    throw InputError("network objective: min_work_per_chunk must be >= 0, got " +
+                     std::to_string(options.min_work_per_chunk));
   }
   threads_ = options.threads == 0 ? HardwareThreads() : options.threads;
   Initialize();
@@ -213,7 +218,9 @@ const Matrix& NetworkObjective::targets() const { return targets_; }
 
 int NetworkObjective::Chunks(double work_per_sample) const {
   const double n = static_cast<double>(inputs_.cols());
-  const double worth = std::floor(n * work_per_sample / kMinWorkPerChunk);
+  const double worth = min_work_per_chunk_ > 0.0
+                           ? std::floor(n * work_per_sample / min_work_per_chunk_)
+                           : static_cast<double>(threads_);
   const int by_work = worth >= static_cast<double>(threads_) ? threads_
                                                              : std::max(1, static_cast<int>(worth));
   return std::min<int>(by_work, static_cast<int>(workspaces_.size()));

@@ -1,8 +1,12 @@
 #include "propsense/train/network_objective.h"
 
+#include <atomic>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -84,17 +88,31 @@ TEST(NetworkObjective, GradientMatchesCentralDifferencesForEveryConfiguration) {
   }
 }
 
+// Both back ends (the BLAS one where built; the Eigen one always), Jacobian slices of 8 samples
+// made of forward blocks of 3 (ragged last block and slice), and two chunks.
 TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConfiguration) {
   std::uint64_t seed = 500;
   for (const Case& c : AllCases()) {
-    NetworkObjective objective = MakeObjective(c, 21, seed);
-    const Vector x = InitialParameters(c.spec, seed++);
-    const ResidualFunction residuals = [&objective](const Eigen::Ref<const Vector>& p, Vector* r) {
-      objective.Residuals(p, r);
-    };
-    const NormalEquationsCheckResult check =
-        CheckNormalEquations(objective, residuals, x, {1e-6, 1e-7});
-    EXPECT_TRUE(check.passed) << c.name << ": " << check.ToString();
+    for (bool blas : {false, true}) {
+      NetworkObjectiveOptions options;
+      options.regularization = c.regularization;
+      options.use_blas = blas;
+      options.threads = 2;
+      options.min_work_per_chunk = 0.0;
+      NetworkObjective objective(c.spec, RandomMatrix(c.spec.num_inputs, 21, seed),
+                                 RandomMatrix(c.spec.num_outputs, 21, seed + 1), options);
+      objective.set_block_size(3);
+      objective.set_jacobian_block_size(8);
+      const Vector x = InitialParameters(c.spec, seed);
+      const ResidualFunction residuals = [&objective](const Eigen::Ref<const Vector>& p,
+                                                      Vector* r) { objective.Residuals(p, r); };
+      const NormalEquationsCheckResult check =
+          CheckNormalEquations(objective, residuals, x, {1e-6, 1e-7});
+      EXPECT_TRUE(check.passed) << c.name << " blas " << blas << ": " << check.ToString();
+      EXPECT_EQ(objective.last_chunks(), 2);
+      EXPECT_EQ(objective.uses_blas(), blas && NetworkObjectiveHasBlas());
+    }
+    ++seed;
   }
 }
 
@@ -288,6 +306,164 @@ TEST(NetworkObjective, ReportsNonFiniteCost) {
   double cost = 0.0;
   Vector gradient;
   EXPECT_FALSE(objective.Evaluate(x, &cost, &gradient));
+}
+
+// Everything one evaluation returns, to compare bit for bit or to a tolerance.
+struct Evaluation {
+  double cost = 0.0;
+  Vector gradient;
+  double forward_cost = 0.0;
+  double sum_squares = 0.0;
+  Vector jt_r;
+  Matrix jt_j;
+};
+
+Evaluation EvaluateAll(NetworkObjective& objective, const Vector& x) {
+  Evaluation e;
+  EXPECT_TRUE(objective.Evaluate(x, &e.cost, &e.gradient));
+  EXPECT_TRUE(objective.Evaluate(x, &e.forward_cost, nullptr));
+  EXPECT_TRUE(objective.EvaluateNormalEquations(x, &e.sum_squares, &e.jt_r, &e.jt_j));
+  return e;
+}
+
+double Relative(const Matrix& a, const Matrix& b) { return (a - b).norm() / b.norm(); }
+
+NetworkSpec WideSpec() {
+  NetworkSpec spec;
+  spec.num_inputs = 4;
+  spec.hidden_sizes = {9, 5};
+  spec.num_outputs = 2;
+  spec.shortcut = true;
+  return spec;
+}
+
+// A starter whose every start fails as under a PID limit (std::system_error, EAGAIN).
+std::thread NeverStarts(std::function<void()>) {
+  throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+}
+
+// The same thread count gives the same bits (run to run, and whether or not the threads could be
+// started: the chunks are fixed by the count); 1, 2 and 3 threads agree to rounding; both back
+// ends agree to rounding.
+TEST(NetworkObjective, ThreadCountFixesTheBitsAndAnyCountAgreesToRounding) {
+  const NetworkSpec spec = WideSpec();
+  const Matrix inputs = RandomMatrix(4, 3001, 41);
+  const Matrix targets = RandomMatrix(2, 3001, 42);
+  const Vector x = InitialParameters(spec, 43);
+  for (double r : {0.0, 0.1}) {
+    for (bool blas : {false, true}) {
+      NetworkObjectiveOptions options;
+      options.regularization = r;
+      options.use_blas = blas;
+      options.min_work_per_chunk = 0.0;
+      NetworkObjective single(spec, inputs, targets, options);
+      single.set_block_size(40);
+      const Evaluation one = EvaluateAll(single, x);
+      EXPECT_EQ(single.last_chunks(), 1);
+      for (int threads : {2, 3}) {
+        options.threads = threads;
+        NetworkObjective multi(spec, inputs, targets, options);
+        multi.set_block_size(40);
+        const Evaluation a = EvaluateAll(multi, x);
+        EXPECT_EQ(multi.last_chunks(), threads);
+        EXPECT_FALSE(multi.last_thread_start_failed());
+        const Evaluation b = EvaluateAll(multi, x);
+        options.start_thread = NeverStarts;
+        NetworkObjective failing(spec, inputs, targets, options);
+        failing.set_block_size(40);
+        const Evaluation c = EvaluateAll(failing, x);
+        EXPECT_TRUE(failing.last_thread_start_failed());
+        options.start_thread = StartStdThread;
+        for (const Evaluation* e : {&b, &c}) {
+          EXPECT_EQ(e->cost, a.cost);
+          EXPECT_EQ(e->forward_cost, a.forward_cost);
+          EXPECT_EQ(e->sum_squares, a.sum_squares);
+          EXPECT_TRUE(e->gradient == a.gradient) << threads;
+          EXPECT_TRUE(e->jt_r == a.jt_r) << threads;
+          EXPECT_TRUE(e->jt_j == a.jt_j) << threads;
+        }
+        EXPECT_NEAR(a.cost, one.cost, 1e-13 * one.cost);
+        EXPECT_NEAR(a.forward_cost, one.forward_cost, 1e-13 * one.cost);
+        EXPECT_NEAR(a.sum_squares, one.sum_squares, 1e-13 * one.sum_squares);
+        EXPECT_LT(Relative(a.gradient, one.gradient), 1e-12) << threads;
+        EXPECT_LT(Relative(a.jt_r, one.jt_r), 1e-12) << threads;
+        EXPECT_LT(Relative(a.jt_j, one.jt_j), 1e-12) << threads;
+        EXPECT_EQ((a.jt_j - a.jt_j.transpose()).cwiseAbs().maxCoeff(), 0.0);
+      }
+    }
+    // The BLAS and the Eigen back ends: the same sums in a different order.
+    NetworkObjectiveOptions eigen;
+    eigen.regularization = r;
+    eigen.use_blas = false;
+    NetworkObjectiveOptions blas = eigen;
+    blas.use_blas = true;
+    NetworkObjective by_eigen(spec, inputs, targets, eigen);
+    NetworkObjective by_blas(spec, inputs, targets, blas);
+    const Evaluation e = EvaluateAll(by_eigen, x);
+    const Evaluation b = EvaluateAll(by_blas, x);
+    EXPECT_LT(Relative(b.jt_j, e.jt_j), 1e-12);
+    EXPECT_LT(Relative(b.jt_r, e.jt_r), 1e-12);
+    EXPECT_NEAR(b.sum_squares, e.sum_squares, 1e-13 * e.sum_squares);
+  }
+}
+
+// Below the threshold a chunk would not pay for its thread: the count follows
+// floor(samples x work per sample / min_work_per_chunk), at least 1, at most the count asked for.
+TEST(NetworkObjective, SmallProblemsStaySingleThreaded) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {10};
+  spec.num_outputs = 1;  // P = 41
+  const Eigen::Index p = 41;
+  NetworkObjectiveOptions options;
+  options.threads = 4;
+  options.min_work_per_chunk = 1000.0 * p;  // 1000 samples per chunk for Evaluate
+  for (Eigen::Index samples : {500, 1999, 2000, 3500, 9000}) {
+    NetworkObjective objective(spec, RandomMatrix(2, samples, 1), RandomMatrix(1, samples, 2),
+                               options);
+    ASSERT_EQ(objective.num_parameters(), p);
+    const Vector x = InitialParameters(spec, 3);
+    double cost = 0.0;
+    Vector gradient;
+    ASSERT_TRUE(objective.Evaluate(x, &cost, &gradient));
+    const int expected = static_cast<int>(std::clamp<Eigen::Index>(samples / 1000, 1, 4));
+    EXPECT_EQ(objective.last_chunks(), expected) << samples;
+    // The normal equations weigh a sample by P^2 + 8 P: 1000 samples x 41 is 20 of their samples.
+    double sum_squares = 0.0;
+    Vector jt_r;
+    Matrix jt_j;
+    ASSERT_TRUE(objective.EvaluateNormalEquations(x, &sum_squares, &jt_r, &jt_j));
+    const double ne_work = static_cast<double>(samples) * (41.0 * 41.0 + 8.0 * 41.0);
+    const int ne_expected =
+        static_cast<int>(std::clamp(std::floor(ne_work / (1000.0 * 41.0)), 1.0, 4.0));
+    EXPECT_EQ(objective.last_chunks(), ne_expected) << samples;
+  }
+  // The default threshold keeps a 2-10-1 net on 1 000 rows on one thread.
+  options = NetworkObjectiveOptions{};
+  options.threads = 2;
+  NetworkObjective small(spec, RandomMatrix(2, 1000, 1), RandomMatrix(1, 1000, 2), options);
+  double cost = 0.0;
+  Vector gradient;
+  small.Evaluate(InitialParameters(spec, 3), &cost, &gradient);
+  EXPECT_EQ(small.last_chunks(), 1);
+}
+
+TEST(NetworkObjective, RejectsANegativeThreadCount) {
+  NetworkSpec spec;
+  spec.num_inputs = 1;
+  spec.hidden_sizes = {2};
+  spec.num_outputs = 1;
+  NetworkObjectiveOptions options;
+  options.threads = -1;
+  try {
+    NetworkObjective objective(spec, Matrix::Ones(1, 3), Matrix::Ones(1, 3), options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+  }
+  NetworkObjective objective(spec, Matrix::Ones(1, 3), Matrix::Ones(1, 3));
+  EXPECT_THROW(objective.set_threads(-2), InputError);
+  objective.set_threads(0);  // every hardware thread: accepted
 }
 
 }  // namespace

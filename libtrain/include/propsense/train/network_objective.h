@@ -12,6 +12,11 @@
 
 namespace propsense::train {
 
+// Below this many work units per chunk (samples x (P for Evaluate; P^2 + 8 P for the normal
+// equations)) one more thread costs more than it saves (measured by bench/bench_gradient
+// --threads and bench/bench_lm on a 2-core AMD EPYC, 2026; see README's performance section).
+inline constexpr double kMinWorkPerChunk = 4.0e6;
+
 // How one objective evaluates: threads inside one evaluation and the linear-algebra back end of
 // the normal equations.
 struct NetworkObjectiveOptions {
@@ -27,6 +32,8 @@ struct NetworkObjectiveOptions {
   // J^T J and J^T e through the BLAS (dsyrk / dgemv on blocks of samples) when the library was
   // built with it (NetworkObjectiveHasBlas()); false = the Eigen rankUpdate path.
   bool use_blas = true;
+  // The chunk threshold above (0 = always the requested count: for tests).
+  double min_work_per_chunk = kMinWorkPerChunk;
   // Replaceable for tests (a thread that cannot start leaves its chunk to the others).
   ThreadStarter start_thread = StartStdThread;
 };
@@ -155,6 +162,7 @@ class NetworkObjective final : public LeastSquaresFunction {
   double regularization_ = 0.0;
   int threads_ = 1;
   bool use_blas_ = false;
+  double min_work_per_chunk_ = kMinWorkPerChunk;
   ThreadStarter start_thread_;
   Eigen::Index num_parameters_ = 0;
   Eigen::Index block_size_ = 0;
@@ -176,9 +184,5 @@ bool SetNetworkKernelForTesting(int kernel);
 // name and CPU kernel ("OpenBLAS 0.3.21 Haswell"; "none").
 bool NetworkObjectiveHasBlas();
 std::string NetworkObjectiveBlasName();
-// Below this many work units per chunk (samples x (P for Evaluate; P^2 + 8 P for the normal
-// equations)) one more thread costs more than it saves (measured by bench/bench_gradient
-// --threads and bench/bench_lm on a 2-core AMD EPYC, 2026; see README's performance section).
-inline constexpr double kMinWorkPerChunk = 4.0e6;
 
 }  // namespace propsense::train
