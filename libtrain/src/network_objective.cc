@@ -99,7 +99,9 @@ int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardwa
 NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                                    double regularization)
     : NetworkObjective(spec, std::move(inputs), std::move(targets),
-                       NetworkObjectiveOptions{regularization, 1, true, kMinWorkPerChunk, StartStdThread}) {}
+                       NetworkObjectiveOptions{regularization, 1, true,
+                                               NetworkObjectiveOptions::FirstLayerPairs::kAuto,
+                                               kMinWorkPerChunk, StartStdThread}) {}
 
 NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matrix targets,
                                    const NetworkObjectiveOptions& options)
@@ -109,6 +111,7 @@ NetworkObjective::NetworkObjective(const NetworkSpec& spec, Matrix inputs, Matri
       regularization_(options.regularization),
       use_blas_(options.use_blas && internal::kHaveBlas),
       min_work_per_chunk_(options.min_work_per_chunk),
+      first_layer_pairs_mode_(options.first_layer_pairs),
       start_thread_(options.start_thread ? options.start_thread : StartStdThread) {
   if (options.threads < 0) {
     throw InputError("network objective: threads must be >= 0 (0 = every hardware thread), got " +
@@ -150,6 +153,25 @@ void NetworkObjective::Initialize() {
   inputs_t_ = inputs_.transpose();
   targets_t_ = targets_.transpose();
 
+  // Per sample, dsyrk's lower triangle of the first block costs outputs (H (n_in+1))^2 flops,
+  // the pair GEMM 2 H(H+1)/2 (n_in+1)(n_in+2)/2, and forming the delta pairs about 64 flops'
+  // worth of memory traffic per pair and output (bench_lm).
+  {
+    using Mode = NetworkObjectiveOptions::FirstLayerPairs;
+    const LayerLayout& first = layout_.front();
+    const double h = first.rows;
+    const double c = first.fan_in + 1.0;
+    const double outputs = spec_.num_outputs;
+    const double plain = outputs * (h * c) * (h * c);
+    const double pairs = 2.0 * (h * (h + 1.0) / 2.0) * (c * (c + 1.0) / 2.0);
+    const double forming = 64.0 * outputs * h * (h + 1.0) / 2.0;
+    const bool possible =
+        use_blas_ && first.offset == 0 && first.shortcut_columns == 0 && layout_.size() > 1;
+    first_layer_pairs_ = possible && (first_layer_pairs_mode_ == Mode::kAlways ||
+                                      (first_layer_pairs_mode_ == Mode::kAuto &&
+                                       plain - pairs >= forming));
+    first_layer_columns_ = first_layer_pairs_ ? first.rows * (first.fan_in + 1) : 0;
+  }
   Eigen::Index widest = spec_.num_inputs;
   for (const LayerLayout& layer : layout_) widest = std::max<Eigen::Index>(widest, layer.rows);
   // A multiple of 8 samples, so only the last block has a scalar tail for any vector width.
@@ -205,6 +227,13 @@ void NetworkObjective::AllocateWorkspace(Eigen::Index block_size, Eigen::Index j
     w.gradient.resize(num_parameters_);
     w.jacobian.resize(spec_.num_outputs * jacobian_block_size_, num_parameters_);
     w.flat_error.resize(spec_.num_outputs * jacobian_block_size_);
+    if (first_layer_pairs_) {
+      const Eigen::Index h = layout_.front().rows;
+      const Eigen::Index c = layout_.front().fan_in + 1;
+      w.delta_pairs.resize(jacobian_block_size_, h * (h + 1) / 2);
+      w.input_pairs.resize(jacobian_block_size_, c * (c + 1) / 2);
+      w.pair_gram.resize(h * (h + 1) / 2, c * (c + 1) / 2);
+    }
   }
 }
 
@@ -424,6 +453,12 @@ void NetworkObjective::NormalEquationsChunk(Workspace& w, const double* x, Eigen
   const Eigen::Index nt = inputs_t_.rows();
   const Eigen::Index ld = w.jacobian.rows();
   using Column = Eigen::Map<const Eigen::ArrayXd>;
+  // Pair index of a >= b in the packed lower triangle.
+  const auto pair = [](Eigen::Index a, Eigen::Index b) { return a * (a + 1) / 2 + b; };
+  const Eigen::Index h0 = layout_.front().rows;
+  const Eigen::Index c0 = layout_.front().fan_in + 1;  // inputs and the bias's 1
+  const Eigen::Index n0 = first_layer_columns_;
+  if (first_layer_pairs_) w.pair_gram.setZero();
   w.sse = 0.0;
   for (Eigen::Index slice = begin; slice < end; slice += jacobian_block_size_) {
     const Eigen::Index slice_count = std::min(jacobian_block_size_, end - slice);
@@ -435,6 +470,22 @@ void NetworkObjective::NormalEquationsChunk(Workspace& w, const double* x, Eigen
       Forward(w, x, b, count);
       w.sse += BlockError(w, b, count);
       const double* input = inputs_t_.data() + b;
+      if (first_layer_pairs_) {
+        // x_a x_c for c <= a <= n_in (x_{n_in} = 1) over the block's samples.
+        const Eigen::Index local = b - slice;
+        for (Eigen::Index a = 0; a < c0; ++a) {
+          for (Eigen::Index c = 0; c <= a; ++c) {
+            auto out = w.input_pairs.col(pair(a, c)).segment(local, count).array();
+            if (a == c0 - 1 && c == c0 - 1) {
+              out.setOnes();
+            } else if (a == c0 - 1) {
+              out = Column(input + c * nt, count);
+            } else {
+              out = Column(input + a * nt, count) * Column(input + c * nt, count);
+            }
+          }
+        }
+      }
       // One back-propagation per output k gives the Jacobian rows d y_k(s) / d w for all
       // samples s of the block.
       for (Eigen::Index k = 0; k < outputs; ++k) {
@@ -468,11 +519,39 @@ void NetworkObjective::NormalEquationsChunk(Workspace& w, const double* x, Eigen
           }
           if (l > 0) PropagateDelta(w, x, l, count);
         }
+        if (first_layer_pairs_) {
+          // sum over outputs of delta_a delta_c, c <= a < H, for the first layer.
+          const Eigen::Index local = b - slice;
+          for (Eigen::Index a = 0; a < h0; ++a) {
+            const Column da(w.deltas[0].data() + a * block_size_, count);
+            for (Eigen::Index c = 0; c <= a; ++c) {
+              auto out = w.delta_pairs.col(pair(a, c)).segment(local, count).array();
+              const Column dc(w.deltas[0].data() + c * block_size_, count);
+              if (k == 0) {
+                out = da * dc;
+              } else {
+                out += da * dc;
+              }
+            }
+          }
+        }
         w.flat_error.segment(row, count) = w.error.col(k).head(count);
       }
     }
     const Eigen::Index rows = outputs * slice_count;
-    if (use_blas_) {
+    if (first_layer_pairs_) {
+      // Columns [n0, P): their own lower triangle and their products with the first layer's;
+      // the first layer's block from the pair products, scattered once per chunk below.
+      const double* rest = w.jacobian.data() + n0 * ld;
+      internal::SymmetricRankUpdate(np - n0, rows, rest, ld, jt_j + n0 + n0 * np, np);
+      internal::TransposedMatrixProductAdd(np - n0, n0, rows, rest, ld, w.jacobian.data(), ld,
+                                           jt_j + n0, np);
+      internal::TransposedMatrixProductAdd(
+          w.pair_gram.rows(), w.pair_gram.cols(), slice_count, w.delta_pairs.data(),
+          w.delta_pairs.rows(), w.input_pairs.data(), w.input_pairs.rows(), w.pair_gram.data(),
+          w.pair_gram.rows());
+      internal::TransposedProductAdd(rows, np, w.jacobian.data(), ld, w.flat_error.data(), jt_r);
+    } else if (use_blas_) {
       internal::SymmetricRankUpdate(np, rows, w.jacobian.data(), ld, jt_j, np);
       internal::TransposedProductAdd(rows, np, w.jacobian.data(), ld, w.flat_error.data(), jt_r);
     } else {
@@ -481,6 +560,21 @@ void NetworkObjective::NormalEquationsChunk(Workspace& w, const double* x, Eigen
       Eigen::Map<Vector>(jt_r, np).noalias() += jacobian.transpose() * w.flat_error.head(rows);
       Eigen::Map<Matrix>(jt_j, np, np).selfadjointView<Eigen::Lower>().rankUpdate(
           jacobian.transpose());
+    }
+  }
+  if (first_layer_pairs_) {
+    // Column j' + i' H, row j + i H >= it (parameter W(j, i), the bias at i = n_in).
+    for (Eigen::Index ic = 0; ic < c0; ++ic) {
+      for (Eigen::Index jc = 0; jc < h0; ++jc) {
+        const Eigen::Index col = jc + ic * h0;
+        double* out = jt_j + col * np;
+        for (Eigen::Index ir = ic; ir < c0; ++ir) {
+          const double* gram = w.pair_gram.data() + pair(ir, ic) * w.pair_gram.rows();
+          for (Eigen::Index jr = ir == ic ? jc : 0; jr < h0; ++jr) {
+            out[jr + ir * h0] += gram[jr >= jc ? pair(jr, jc) : pair(jc, jr)];
+          }
+        }
+      }
     }
   }
 }

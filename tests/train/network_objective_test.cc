@@ -7,6 +7,7 @@
 #include <string>
 #include <system_error>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -99,6 +100,7 @@ TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConf
       options.use_blas = blas;
       options.threads = 2;
       options.min_work_per_chunk = 0.0;
+      options.first_layer_pairs = NetworkObjectiveOptions::FirstLayerPairs::kAlways;
       NetworkObjective objective(c.spec, RandomMatrix(c.spec.num_inputs, 21, seed),
                                  RandomMatrix(c.spec.num_outputs, 21, seed + 1), options);
       objective.set_block_size(3);
@@ -111,6 +113,7 @@ TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConf
       EXPECT_TRUE(check.passed) << c.name << " blas " << blas << ": " << check.ToString();
       EXPECT_EQ(objective.last_chunks(), 2);
       EXPECT_EQ(objective.uses_blas(), blas && NetworkObjectiveHasBlas());
+      EXPECT_EQ(objective.uses_first_layer_pairs(), objective.uses_blas()) << c.name;
     }
     ++seed;
   }
@@ -356,6 +359,7 @@ TEST(NetworkObjective, ThreadCountFixesTheBitsAndAnyCountAgreesToRounding) {
       options.regularization = r;
       options.use_blas = blas;
       options.min_work_per_chunk = 0.0;
+      options.first_layer_pairs = NetworkObjectiveOptions::FirstLayerPairs::kAlways;
       NetworkObjective single(spec, inputs, targets, options);
       single.set_block_size(40);
       const Evaluation one = EvaluateAll(single, x);
@@ -399,11 +403,21 @@ TEST(NetworkObjective, ThreadCountFixesTheBitsAndAnyCountAgreesToRounding) {
     blas.use_blas = true;
     NetworkObjective by_eigen(spec, inputs, targets, eigen);
     NetworkObjective by_blas(spec, inputs, targets, blas);
+    blas.first_layer_pairs = NetworkObjectiveOptions::FirstLayerPairs::kNever;
+    NetworkObjective by_plain_dsyrk(spec, inputs, targets, blas);
+    EXPECT_FALSE(by_blas.uses_first_layer_pairs());  // automatic: too small to pay
+    blas.first_layer_pairs = NetworkObjectiveOptions::FirstLayerPairs::kAlways;
+    NetworkObjective by_pairs(spec, inputs, targets, blas);
+    EXPECT_EQ(by_pairs.uses_first_layer_pairs(), NetworkObjectiveHasBlas());
+    EXPECT_FALSE(by_plain_dsyrk.uses_first_layer_pairs());
+    EXPECT_FALSE(by_eigen.uses_first_layer_pairs());
     const Evaluation e = EvaluateAll(by_eigen, x);
-    const Evaluation b = EvaluateAll(by_blas, x);
-    EXPECT_LT(Relative(b.jt_j, e.jt_j), 1e-12);
-    EXPECT_LT(Relative(b.jt_r, e.jt_r), 1e-12);
-    EXPECT_NEAR(b.sum_squares, e.sum_squares, 1e-13 * e.sum_squares);
+    for (NetworkObjective* objective : {&by_blas, &by_plain_dsyrk, &by_pairs}) {
+      const Evaluation b = EvaluateAll(*objective, x);
+      EXPECT_LT(Relative(b.jt_j, e.jt_j), 1e-12);
+      EXPECT_LT(Relative(b.jt_r, e.jt_r), 1e-12);
+      EXPECT_NEAR(b.sum_squares, e.sum_squares, 1e-13 * e.sum_squares);
+    }
   }
 }
 
@@ -446,6 +460,21 @@ TEST(NetworkObjective, SmallProblemsStaySingleThreaded) {
   Vector gradient;
   small.Evaluate(InitialParameters(spec, 3), &cost, &gradient);
   EXPECT_EQ(small.last_chunks(), 1);
+}
+
+// The automatic choice of the pair products (BLAS path): wide inputs and many neurons qualify.
+TEST(NetworkObjective, FirstLayerPairsAreUsedWhereTheySaveWork) {
+  for (const auto& [inputs, hidden, expected] :
+       std::vector<std::tuple<int, int, bool>>{{16, 50, true}, {16, 10, true}, {2, 10, false},
+                                               {2, 30, false}, {4, 20, false}}) {
+    NetworkSpec spec;
+    spec.num_inputs = inputs;
+    spec.hidden_sizes = {hidden};
+    spec.num_outputs = 1;
+    NetworkObjective objective(spec, RandomMatrix(inputs, 10, 1), RandomMatrix(1, 10, 2));
+    EXPECT_EQ(objective.uses_first_layer_pairs(), expected && NetworkObjectiveHasBlas())
+        << inputs << "-" << hidden << "-1";
+  }
 }
 
 TEST(NetworkObjective, RejectsANegativeThreadCount) {

@@ -44,6 +44,15 @@ inline void TransposedProductAdd(Eigen::Index m, Eigen::Index n, const double* a
   cblas_dgemv(CblasColMajor, CblasTrans, static_cast<blasint>(m), static_cast<blasint>(n), 1.0, a,
               static_cast<blasint>(lda), x, 1, 1.0, y, 1);
 }
+// c (m x n, leading dimension ldc) += a^T b, a being k x m and b k x n (leading dimensions lda,
+// ldb), column-major: dgemm('T', 'N').
+inline void TransposedMatrixProductAdd(Eigen::Index m, Eigen::Index n, Eigen::Index k,
+                                       const double* a, Eigen::Index lda, const double* b,
+                                       Eigen::Index ldb, double* c, Eigen::Index ldc) {
+  cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, static_cast<blasint>(m),
+              static_cast<blasint>(n), static_cast<blasint>(k), 1.0, a, static_cast<blasint>(lda),
+              b, static_cast<blasint>(ldb), 1.0, c, static_cast<blasint>(ldc));
+}
 #else
 inline constexpr bool kHaveBlas = false;
 inline void UseOneBlasThread() {}
@@ -52,6 +61,9 @@ inline void SymmetricRankUpdate(Eigen::Index, Eigen::Index, const double*, Eigen
                                 Eigen::Index) {}
 inline void TransposedProductAdd(Eigen::Index, Eigen::Index, const double*, Eigen::Index,
                                  const double*, double*) {}
+inline void TransposedMatrixProductAdd(Eigen::Index, Eigen::Index, Eigen::Index, const double*,
+                                       Eigen::Index, const double*, Eigen::Index, double*,
+                                       Eigen::Index) {}
 #endif
 
 }  // namespace propsense::train::internal

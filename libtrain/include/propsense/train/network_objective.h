@@ -32,6 +32,12 @@ struct NetworkObjectiveOptions {
   // J^T J and J^T e through the BLAS (dsyrk / dgemv on blocks of samples) when the library was
   // built with it (NetworkObjectiveHasBlas()); false = the Eigen rankUpdate path.
   bool use_blas = true;
+  // BLAS path: the first layer's block of J^T J from products of pairs (see the class comment).
+  // kAuto: when the multiply-adds it saves outweigh forming the pair products (64 per delta pair
+  // and output, measured by bench/bench_lm: 16-50-1 and 16-10-1 qualify, 2-H-1 nets do not);
+  // kNever: dsyrk over all of J; kAlways: for tests.
+  enum class FirstLayerPairs { kAuto, kNever, kAlways };
+  FirstLayerPairs first_layer_pairs = FirstLayerPairs::kAuto;
   // The chunk threshold above (0 = always the requested count: for tests).
   double min_work_per_chunk = kMinWorkPerChunk;
   // Replaceable for tests (a thread that cannot start leaves its chunk to the others).
@@ -57,7 +63,14 @@ struct NetworkObjectiveOptions {
 // slices of about 2 MiB with the BLAS's dsyrk / dgemv (OpenBLAS, which dispatches on the CPU at
 // run time and is told to use one thread, so that our own fixed-order chunk reduction decides the
 // bits), or with Eigen's rankUpdate on slices of 64 KiB. bench/bench_gradient and bench/bench_lm
-// measure it. Not thread-safe: one objective per thread (the workspace is per object); with
+// measure it. On the BLAS path the first layer's block is formed with half the multiply-adds: its
+// Jacobian columns are delta_j(s) x_i(s) (x_{n_in} = 1 for the bias), so that
+//   sum_s,k J(s,k; j,i) J(s,k; j',i') = sum_s [sum_k delta_kj delta_kj'](s) [x_i x_i'](s),
+// one GEMM between the H(H+1)/2 products of delta pairs and the (n_in+1)(n_in+2)/2 products of
+// input pairs (the mixed-product rule (x (x) d)(x' (x) d')^T = x x'^T (x) d d'^T of the Kronecker
+// product, Magnus & Neudecker, Matrix Differential Calculus, 3rd ed., sec. 2.2, applied per
+// sample and exactly; K-FAC, Martens & Grosse, ICML 2015, approximates the same block by
+// factoring the expectation). Not thread-safe: one objective per thread (the workspace is per object); with
 // options.threads > 1 the object runs its own threads inside each call.
 //
 // The workspace is sized once at construction; Evaluate, EvaluateNormalEquations and
@@ -108,6 +121,8 @@ class NetworkObjective final : public LeastSquaresFunction {
   bool last_thread_start_failed() const { return last_thread_start_failed_; }
   // Whether the normal equations go through the BLAS (options.use_blas and built with it).
   bool uses_blas() const { return use_blas_; }
+  // Whether the first layer's J^T J block comes from the pair products.
+  bool uses_first_layer_pairs() const { return first_layer_pairs_; }
   // The residual vector whose Jacobian the normal equations describe: (1 - r)^(1/2) (y - t) in
   // sample-major order (outputs of sample 0, then sample 1, ...), followed, when r > 0, by the
   // P pseudo-residuals (r m / P)^(1/2) w. For checks and tests; allocates.
@@ -125,6 +140,9 @@ class NetworkObjective final : public LeastSquaresFunction {
     Vector flat_error;                // outputs * jacobian_block_size_
     Matrix jt_j;                      // chunks > 0: this chunk's J^T J (lower triangle)
     Vector jt_r;                      // chunks > 0: this chunk's J^T e
+    Matrix delta_pairs;               // jacobian_block_size_ x H(H+1)/2: sum_k delta_a delta_b
+    Matrix input_pairs;               // jacobian_block_size_ x (n_in+1)(n_in+2)/2: x_a x_b
+    Matrix pair_gram;                 // delta_pairs^T input_pairs, summed over the chunk
     double sse = 0.0;
   };
 
@@ -163,6 +181,10 @@ class NetworkObjective final : public LeastSquaresFunction {
   int threads_ = 1;
   bool use_blas_ = false;
   double min_work_per_chunk_ = kMinWorkPerChunk;
+  NetworkObjectiveOptions::FirstLayerPairs first_layer_pairs_mode_ =
+      NetworkObjectiveOptions::FirstLayerPairs::kAuto;
+  bool first_layer_pairs_ = false;  // the pair products are used (BLAS path, enough saving)
+  Eigen::Index first_layer_columns_ = 0;  // H (n_in + 1): the first layer's [W | b]
   ThreadStarter start_thread_;
   Eigen::Index num_parameters_ = 0;
   Eigen::Index block_size_ = 0;
