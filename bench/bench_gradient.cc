@@ -1,15 +1,20 @@
-// Full-batch gradient throughput of the network objective (the trainers' hot path), one thread.
+// Full-batch gradient throughput of the network objective (the trainers' hot path), one thread,
+// and its scaling over threads inside one evaluation.
 //
 //   bench_gradient [--rows 1000,10000,100000] [--hidden 10,30] [--seconds 1.0] [--block N]
-//                  [--linear-growth]
+//                  [--linear-growth] [--threads 2] [--scaling-rows 10000,100000,1000000]
 //
 // For each 2-H-1 tansig/purelin net and row count it prints samples x epochs per second of
 // NetworkObjective::Evaluate(x, &cost, &gradient), the useful GEMM flop rate and its fraction of
 // the attainable rate measured in the same run by a GEMM probe (Eigen 384^3 dgemm, as this
 // library is built) and by an FMA-throughput probe (the core's peak). Lines starting
 // with "RESULT" are parsed by scripts/bench_peers.py. --linear-growth adds the cost per epoch
-// and row for 1k..1M rows of the 2-10-1 net (should stay within 20 %).
+// and row for 1k..1M rows of the 2-10-1 net (should stay within 20 %). --threads N adds the
+// thread scaling: wall-clock samples per second on 1 and N threads (NetworkObjectiveOptions::
+// threads, the threshold set to 0 so that N chunks are used) and the chunk count the default
+// threshold would choose; wall time, because CPU time adds the threads' times up.
 #include <algorithm>
+#include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +35,7 @@ namespace {
 using propsense::train::InitializationOptions;
 using propsense::train::Matrix;
 using propsense::train::NetworkObjective;
+using propsense::train::NetworkObjectiveOptions;
 using propsense::train::NetworkSpec;
 using propsense::train::Vector;
 // Timing uses the process CPU clock: the benchmark machine may be shared, and CPU time does not
@@ -174,6 +180,48 @@ Measurement Measure(int hidden, Eigen::Index rows, double seconds, long block) {
   return m;
 }
 
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Best wall time of one Evaluate(x, &cost, &gradient) on `threads` threads; *chunks gets the
+// chunk count the default threshold would choose for that many threads.
+double WallEpoch(int hidden, Eigen::Index rows, int threads, double seconds, int* chunks) {
+  NetworkSpec spec;
+  spec.num_inputs = 2;
+  spec.hidden_sizes = {hidden};
+  spec.num_outputs = 1;
+  Matrix inputs;
+  Matrix targets;
+  MakeData(rows, &inputs, &targets);
+  Vector x;
+  propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
+  Vector gradient(x.size());
+  double cost = 0.0;
+  {
+    NetworkObjectiveOptions automatic;
+    automatic.threads = threads;
+    NetworkObjective objective(spec, inputs, targets, automatic);
+    objective.Evaluate(x, &cost, &gradient);
+    *chunks = objective.last_chunks();
+  }
+  NetworkObjectiveOptions options;
+  options.threads = threads;
+  options.min_work_per_chunk = 0.0;
+  NetworkObjective objective(spec, inputs, targets, options);
+  objective.Evaluate(x, &cost, &gradient);  // warm-up
+  double best = 1e300;
+  const double start = WallNow();
+  int runs = 0;
+  while (runs < 3 || WallNow() - start < seconds) {
+    const double t = WallNow();
+    objective.Evaluate(x, &cost, &gradient);
+    best = std::min(best, WallNow() - t);
+    ++runs;
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,6 +230,8 @@ int main(int argc, char** argv) {
   double seconds = 1.0;
   bool linear_growth = false;
   long block = 0;
+  int threads = 0;
+  std::vector<long> scaling_rows = {10000, 100000, 1000000};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto next = [&]() -> std::string {
@@ -199,6 +249,10 @@ int main(int argc, char** argv) {
       seconds = std::stod(next());
     } else if (arg == "--block") {
       block = std::stol(next());
+    } else if (arg == "--threads") {
+      threads = std::stoi(next());
+    } else if (arg == "--scaling-rows") {
+      scaling_rows = ParseList(next());
     } else if (arg == "--linear-growth") {
       linear_growth = true;
     } else {
@@ -245,6 +299,46 @@ int main(int argc, char** argv) {
                   m.seconds_per_epoch, per_row * 1e9, per_row / first);
     }
     std::printf("# largest deviation from the 1k per-row cost: %.1f %%\n", 100.0 * worst);
+  }
+  if (threads > 1) {
+    std::printf("# thread scaling of one gradient evaluation (wall clock, best of repeats; load "
+                "average at start: %s)\n", [] {
+                  static char text[32] = "?";
+                  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+                    if (std::fscanf(f, "%31s", text) != 1) text[0] = '?';
+                    std::fclose(f);
+                  }
+                  return text;
+                }());
+    {
+      // What a chunk must outweigh: starting and joining threads - 1 threads (empty jobs).
+      double best = 1e300;
+      double sum = 0.0;
+      const int repeats = 500;
+      for (int r = 0; r < repeats; ++r) {
+        const double t = WallNow();
+        propsense::ParallelFor(threads, threads, [](int) {});
+        best = std::min(best, WallNow() - t);
+        sum += WallNow() - t;
+      }
+      std::printf("# thread start + join (ParallelFor, %d threads, empty jobs): best %.1f us, mean "
+                  "%.1f us; threshold %.3g work units per chunk\n",
+                  threads, best * 1e6, sum / repeats * 1e6, propsense::train::kMinWorkPerChunk);
+    }
+    std::printf("%-8s %9s %12s %12s %8s %14s\n", "net", "rows", "1 thread s", "N threads s",
+                "speedup", "default chunks");
+    for (long h : hidden) {
+      for (long n : scaling_rows) {
+        int chunks = 1;
+        int ignored = 1;
+        const double t1 = WallEpoch(static_cast<int>(h), n, 1, seconds, &ignored);
+        const double tn = WallEpoch(static_cast<int>(h), n, threads, seconds, &chunks);
+        std::printf("2-%ld-1   %9ld %12.4g %12.4g %8.2f %14d\n", h, n, t1, tn, t1 / tn, chunks);
+        std::printf("RESULT impl=propsense-threads net=2-%ld-1 rows=%ld threads=%d t1_s=%.6g "
+                    "tn_s=%.6g speedup=%.4g\n",
+                    h, n, threads, t1, tn, t1 / tn);
+      }
+    }
   }
   return 0;
 }

@@ -84,14 +84,22 @@ struct Variant {
   const char* name;
   bool blas;
   int threads;
+  bool pairs;
 };
-// "eigen" is today's path exactly (Jacobian slices of 64 KiB, rankUpdate, one thread).
-const Variant kVariants[] = {{"eigen", false, 1}, {"blas", true, 1}, {"blas-2t", true, 2}};
+// "eigen" is today's path exactly (Jacobian slices of 64 KiB, rankUpdate, one thread);
+// "dsyrk" the BLAS path without the first-layer pair products; "blas" and "blas-2t" the default
+// BLAS path (pairs where they pay) on 1 and 2 threads.
+const Variant kVariants[] = {
+    {"eigen", false, 1, false}, {"dsyrk", true, 1, false}, {"blas", true, 1, true},
+    {"blas-2t", true, 2, true}};
+constexpr int kNumVariants = 4;
 
 NetworkObjectiveOptions OptionsFor(const Variant& v) {
   NetworkObjectiveOptions o;
   o.use_blas = v.blas;
   o.threads = v.threads;
+  o.first_layer_pairs = v.pairs ? NetworkObjectiveOptions::FirstLayerPairs::kAuto
+                                : NetworkObjectiveOptions::FirstLayerPairs::kNever;
   return o;
 }
 
@@ -117,7 +125,8 @@ double TimeNormalEquations(NetworkObjective& objective, const Vector& x, double 
 
 // Wall time per epoch of trainlm (MATLAB defaults, no validation set) for `epochs` epochs from
 // the same initial weights; best of two runs.
-double TimeLmEpoch(NetworkObjective& objective, const Vector& x0, int epochs, int* done) {
+double TimeLmEpoch(NetworkObjective& objective, const Vector& x0, int epochs, int* done,
+                   double* solves_per_epoch) {
   MinimizerOptions options;
   options.algorithm = Algorithm::kLevenbergMarquardt;
   options.stopping.max_epochs = epochs;
@@ -130,6 +139,9 @@ double TimeLmEpoch(NetworkObjective& objective, const Vector& x0, int epochs, in
     const auto summary = propsense::train::Minimize(objective, options, &x);
     const double elapsed = Now() - t;
     *done = summary.epochs;
+    // One cost evaluation per damped solve (trainlm tries mu until the cost falls), plus the start.
+    *solves_per_epoch = static_cast<double>(summary.num_cost_evaluations - 1) /
+                        std::max(1, summary.epochs);
     if (summary.epochs > 0) best = std::min(best, elapsed / summary.epochs);
   }
   return best;
@@ -186,9 +198,9 @@ int main(int argc, char** argv) {
     std::printf("# built without a BLAS (PROPSENSE_BLAS=OFF or OpenBLAS not found): the blas rows use the Eigen path\n");
   }
 
-  std::printf("\nJ^T J + J^T e (one EvaluateNormalEquations), wall s; GFLOP/s counts P^2 per row\n");
-  std::printf("%-8s %8s %5s %10s %10s %10s %8s %8s %8s\n", "net", "rows", "P", "eigen", "blas",
-              "blas-2t", "GFLOP/s", "e/blas", "e/2t");
+  std::printf("\nJ^T J + J^T e (one EvaluateNormalEquations), wall s; GFLOP/s: dsyrk's, P^2 per row\n");
+  std::printf("%-8s %8s %5s %10s %10s %10s %10s %8s %8s %8s\n", "net", "rows", "P", "eigen",
+              "dsyrk", "blas", "blas-2t", "GFLOP/s", "e/blas", "e/2t");
   for (const std::string& net : nets) {
     const NetworkSpec spec = ParseNet(net);
     for (const std::string& rt : rows_text) {
@@ -198,29 +210,29 @@ int main(int argc, char** argv) {
       MakeData(spec.num_inputs, rows, &x_data, &t_data);
       Vector x;
       propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
-      double times[3] = {0, 0, 0};
-      double traces[3] = {0, 0, 0};
-      for (int v = 0; v < 3; ++v) {
+      double times[kNumVariants] = {};
+      double traces[kNumVariants] = {};
+      for (int v = 0; v < kNumVariants; ++v) {
         NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[v]));
         times[v] = TimeNormalEquations(objective, x, seconds, &traces[v]);
       }
       const double p = static_cast<double>(x.size());
-      std::printf("%-8s %8ld %5.0f %10.4g %10.4g %10.4g %8.1f %8.2f %8.2f\n", net.c_str(),
-                  static_cast<long>(rows), p, times[0], times[1], times[2],
-                  p * p * static_cast<double>(rows) / times[1] * 1e-9, times[0] / times[1],
-                  times[0] / times[2]);
-      std::printf("RESULT kind=normal_equations net=%s rows=%ld eigen_s=%.6g blas_s=%.6g "
-                  "blas2t_s=%.6g trace_rel_diff=%.3g\n",
-                  net.c_str(), static_cast<long>(rows), times[0], times[1], times[2],
-                  std::abs(traces[1] - traces[0]) / std::abs(traces[0]));
+      std::printf("%-8s %8ld %5.0f %10.4g %10.4g %10.4g %10.4g %8.1f %8.2f %8.2f\n", net.c_str(),
+                  static_cast<long>(rows), p, times[0], times[1], times[2], times[3],
+                  p * p * static_cast<double>(rows) / times[1] * 1e-9, times[0] / times[2],
+                  times[0] / times[3]);
+      std::printf("RESULT kind=normal_equations net=%s rows=%ld eigen_s=%.6g dsyrk_s=%.6g "
+                  "blas_s=%.6g blas2t_s=%.6g trace_rel_diff=%.3g\n",
+                  net.c_str(), static_cast<long>(rows), times[0], times[1], times[2], times[3],
+                  std::abs(traces[2] - traces[0]) / std::abs(traces[0]));
     }
   }
 
   if (epoch) {
-    std::printf("\none trainlm epoch (%d epochs from the same start, MATLAB defaults), wall s per epoch\n",
+    std::printf("\none trainlm epoch (%d epochs from the same start, MATLAB defaults), wall s per epoch; solves = damped solves (Eigen LLT, in levenberg_marquardt.cc) per epoch\n",
                 epochs);
-    std::printf("%-8s %8s %10s %10s %10s %8s %8s\n", "net", "rows", "eigen", "blas", "blas-2t",
-                "e/blas", "e/2t");
+    std::printf("%-8s %8s %10s %10s %10s %10s %8s %8s %7s\n", "net", "rows", "eigen", "dsyrk",
+                "blas", "blas-2t", "e/blas", "e/2t", "solves");
     for (const std::string& net : nets) {
       const NetworkSpec spec = ParseNet(net);
       for (const std::string& rt : rows_text) {
@@ -230,18 +242,20 @@ int main(int argc, char** argv) {
         MakeData(spec.num_inputs, rows, &x_data, &t_data);
         Vector x;
         propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
-        double times[3] = {0, 0, 0};
-        int done[3] = {0, 0, 0};
-        for (int v = 0; v < 3; ++v) {
+        double times[kNumVariants] = {};
+        int done[kNumVariants] = {};
+        double solves = 0.0;
+        for (int v = 0; v < kNumVariants; ++v) {
           NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[v]));
-          times[v] = TimeLmEpoch(objective, x, epochs, &done[v]);
+          times[v] = TimeLmEpoch(objective, x, epochs, &done[v], &solves);
         }
-        std::printf("%-8s %8ld %10.4g %10.4g %10.4g %8.2f %8.2f\n", net.c_str(),
-                    static_cast<long>(rows), times[0], times[1], times[2], times[0] / times[1],
-                    times[0] / times[2]);
-        std::printf("RESULT kind=lm_epoch net=%s rows=%ld epochs=%d eigen_s=%.6g blas_s=%.6g "
-                    "blas2t_s=%.6g\n",
-                    net.c_str(), static_cast<long>(rows), done[1], times[0], times[1], times[2]);
+        std::printf("%-8s %8ld %10.4g %10.4g %10.4g %10.4g %8.2f %8.2f %7.1f\n", net.c_str(),
+                    static_cast<long>(rows), times[0], times[1], times[2], times[3],
+                    times[0] / times[2], times[0] / times[3], solves);
+        std::printf("RESULT kind=lm_epoch net=%s rows=%ld epochs=%d eigen_s=%.6g dsyrk_s=%.6g "
+                    "blas_s=%.6g blas2t_s=%.6g solves_per_epoch=%.3g\n",
+                    net.c_str(), static_cast<long>(rows), done[2], times[0], times[1], times[2],
+                    times[3], solves);
       }
     }
   }
@@ -264,7 +278,7 @@ int main(int argc, char** argv) {
         double trace = 0.0;
         int chunks = 1;
         for (int v = 0; v < 2; ++v) {
-          NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[1 + v]));
+          NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[2 + v]));
           times[v] = TimeNormalEquations(objective, x, seconds, &trace);
           chunks = objective.last_chunks();
         }

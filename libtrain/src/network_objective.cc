@@ -587,7 +587,8 @@ bool NetworkObjective::EvaluateNormalEquations(const Eigen::Ref<const Vector>& x
   if (jt_r->size() != np) jt_r->resize(np);
   if (jt_j->rows() != np || jt_j->cols() != np) jt_j->resize(np, np);
   const double p_work = static_cast<double>(np);
-  const int chunks = Chunks(static_cast<double>(spec_.num_outputs) * (p_work * p_work + 8.0 * p_work));
+  const int chunks =
+      Chunks(static_cast<double>(spec_.num_outputs) * (p_work * p_work / 10.0 + 2.0 * p_work));
   // Chunk 0 accumulates into the outputs; the others into their own accumulators (sized on
   // first use: only multi-threaded normal equations need them).
   for (int c = 1; c < chunks; ++c) {

@@ -8,6 +8,7 @@
 #include <system_error>
 #include <thread>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -442,24 +443,27 @@ TEST(NetworkObjective, SmallProblemsStaySingleThreaded) {
     ASSERT_TRUE(objective.Evaluate(x, &cost, &gradient));
     const int expected = static_cast<int>(std::clamp<Eigen::Index>(samples / 1000, 1, 4));
     EXPECT_EQ(objective.last_chunks(), expected) << samples;
-    // The normal equations weigh a sample by P^2 + 8 P: 1000 samples x 41 is 20 of their samples.
+    // The normal equations weigh a sample by P^2 / 10 + 2 P.
     double sum_squares = 0.0;
     Vector jt_r;
     Matrix jt_j;
     ASSERT_TRUE(objective.EvaluateNormalEquations(x, &sum_squares, &jt_r, &jt_j));
-    const double ne_work = static_cast<double>(samples) * (41.0 * 41.0 + 8.0 * 41.0);
+    const double ne_work = static_cast<double>(samples) * (41.0 * 41.0 / 10.0 + 2.0 * 41.0);
     const int ne_expected =
         static_cast<int>(std::clamp(std::floor(ne_work / (1000.0 * 41.0)), 1.0, 4.0));
     EXPECT_EQ(objective.last_chunks(), ne_expected) << samples;
   }
-  // The default threshold keeps a 2-10-1 net on 1 000 rows on one thread.
+  // The default threshold keeps a 2-10-1 net's gradient on 10 000 rows on one thread and splits
+  // 50 000 rows.
   options = NetworkObjectiveOptions{};
   options.threads = 2;
-  NetworkObjective small(spec, RandomMatrix(2, 1000, 1), RandomMatrix(1, 1000, 2), options);
-  double cost = 0.0;
-  Vector gradient;
-  small.Evaluate(InitialParameters(spec, 3), &cost, &gradient);
-  EXPECT_EQ(small.last_chunks(), 1);
+  for (const auto& [rows, chunks] : std::vector<std::pair<Eigen::Index, int>>{{10000, 1}, {50000, 2}}) {
+    NetworkObjective objective(spec, RandomMatrix(2, rows, 1), RandomMatrix(1, rows, 2), options);
+    double cost = 0.0;
+    Vector gradient;
+    objective.Evaluate(InitialParameters(spec, 3), &cost, &gradient);
+    EXPECT_EQ(objective.last_chunks(), chunks) << rows;
+  }
 }
 
 // The automatic choice of the pair products (BLAS path): wide inputs and many neurons qualify.

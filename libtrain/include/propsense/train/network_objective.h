@@ -12,10 +12,12 @@
 
 namespace propsense::train {
 
-// Below this many work units per chunk (samples x (P for Evaluate; P^2 + 8 P for the normal
-// equations)) one more thread costs more than it saves (measured by bench/bench_gradient
-// --threads and bench/bench_lm on a 2-core AMD EPYC, 2026; see README's performance section).
-inline constexpr double kMinWorkPerChunk = 4.0e6;
+// Below this many work units per chunk one more thread costs more than it saves. Work units per
+// sample: P for Evaluate (about 0.6 ns each with the AVX2 kernels), P^2 / 10 + 2 P for the normal
+// equations (about 0.2-0.5 ns each). A thread start and join costs 26 us at best and about
+// 115 us on a loaded machine (bench/bench_gradient --threads prints it), so a chunk carries at
+// least 0.5 ms of work: 1e6 units, i.e. 24 000 rows of a 2-10-1 net (see README, performance).
+inline constexpr double kMinWorkPerChunk = 1.0e6;
 
 // How one objective evaluates: threads inside one evaluation and the linear-algebra back end of
 // the normal equations.
