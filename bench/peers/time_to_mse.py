@@ -1,9 +1,14 @@
-"""Wall time to a validation MSE: propsense `train` (SCG, LM) against scikit-learn's
+"""Wall time to a validation MSE: propsense `train` (SCG, LM; --algorithms) against scikit-learn's
 MLPRegressor(solver='lbfgs') on the same data, the same split and the same scaling.
 
-Data: common.make_data (y = sin(2 x1) cos(x2), x uniform in [-1, 1]^2) plus Gaussian noise of
-standard deviation --noise, --rows rows, split at random (seeded) into 70 / 15 / 15 % index files
-(0-based row numbers, one per line) that propsense reads with --division index:... .
+Data (--problem narrow, the default): common.make_data (y = sin(2 x1) cos(x2), x uniform in
+[-1, 1]^2), a 2-10-1 net. --problem wide (issue 14): 16 inputs uniform in [-1, 1], the smooth
+y = sin(x . a) + 0.5 cos(2 x1 x2) (a_i = +1 / -0.7 alternating, divided by sqrt(0.25 * 16 + 1),
+as bench/bench_lm.cc), a 16-50-1 net, algorithms lm, scg, bfgs, lbfgs. Either plus Gaussian
+noise of standard deviation --noise, --rows rows, split at random (seeded) into 70 / 15 / 15 %
+index files (0-based row numbers, one per line) that propsense reads with --division index:... .
+Both sides train on one thread: propsense `--threads 1` (one restart), and numpy's BLAS is
+limited to one thread (OPENBLAS_NUM_THREADS / OMP_NUM_THREADS = 1, set before numpy loads).
 
 Scaling: inputs and target are mapped to [-1, 1] by min-max on the training rows (MATLAB
 mapminmax, what propsense does by default); MSE is reported in these scaled target units, as
@@ -34,25 +39,39 @@ import tempfile
 import time
 import warnings
 
-import numpy as np
-import scipy.optimize
-from sklearn.exceptions import ConvergenceWarning
-from sklearn.neural_network import MLPRegressor
+# One thread for numpy's BLAS (OpenBLAS on Debian once libopenblas-dev is installed), as propsense.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
-from common import make_data
+import numpy as np  # noqa: E402
+import scipy.optimize  # noqa: E402
+from sklearn.exceptions import ConvergenceWarning  # noqa: E402
+from sklearn.neural_network import MLPRegressor  # noqa: E402
+
+from common import make_data  # noqa: E402
 
 HIDDEN = 10
 
 
-def make_dataset(rows, noise, seed, out_dir):
-    x, t = make_data(rows, seed)
+def make_wide_data(rows, seed, inputs=16):
+    """The wide problem: y = sin(x . a) + 0.5 cos(2 x1 x2), x uniform in [-1, 1]^inputs."""
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(-1.0, 1.0, size=(rows, inputs))
+    a = np.array([1.0 if i % 2 == 0 else -0.7 for i in range(inputs)]) / np.sqrt(0.25 * inputs + 1.0)
+    t = (np.sin(x @ a) + 0.5 * np.cos(2.0 * x[:, 0] * x[:, 1])).reshape(-1, 1)
+    return np.ascontiguousarray(x), np.ascontiguousarray(t)
+
+
+def make_dataset(rows, noise, seed, out_dir, wide=False):
+    x, t = make_wide_data(rows, seed) if wide else make_data(rows, seed)
     t = t + noise * np.random.default_rng(seed + 1).standard_normal(t.shape)
     order = np.random.default_rng(seed + 2).permutation(rows)
     n_train, n_val = int(round(0.70 * rows)), int(round(0.15 * rows))
     split = {"train": np.sort(order[:n_train]), "validation": np.sort(order[n_train:n_train + n_val]),
              "test": np.sort(order[n_train + n_val:])}
     csv = os.path.join(out_dir, "data.csv")
-    np.savetxt(csv, np.hstack([x, t]), delimiter=",", header="x1,x2,y", comments="", fmt="%.17g")
+    header = ",".join(f"x{i + 1}" for i in range(x.shape[1])) + ",y"
+    np.savetxt(csv, np.hstack([x, t]), delimiter=",", header=header, comments="", fmt="%.17g")
     files = {}
     for name, idx in split.items():
         files[name] = os.path.join(out_dir, f"{name}.idx")
@@ -142,9 +161,10 @@ def check_prefix(xs, ts, split, seed, iters, trace_mses):
               f"callback at iteration {k}: {trace_mses[k - 1]:.10g}", flush=True)
 
 
-def run_propsense(binary, csv, files, algorithm, seed, epochs, out_dir):
+def run_propsense(binary, csv, files, algorithm, seed, epochs, out_dir, inputs=2):
     rec = os.path.join(out_dir, f"rec_{algorithm}_{seed}.csv")
-    cmd = [binary, "train", "--data", csv, "--inputs", "x1,x2", "--outputs", "y",
+    names = ",".join(f"x{i + 1}" for i in range(inputs))
+    cmd = [binary, "train", "--data", csv, "--inputs", names, "--outputs", "y",
            "--hidden", str(HIDDEN), "--algorithm", algorithm,
            "--division", f"index:{files['train']},{files['validation']},{files['test']}",
            "--seed", str(seed), "--threads", "1", "--max-fail", "0", "--epochs", str(epochs),
@@ -164,6 +184,12 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     p = argparse.ArgumentParser()
     p.add_argument("--propsense", default=os.path.join(here, "..", "..", "build", "apps", "propsense"))
+    p.add_argument("--problem", choices=("narrow", "wide"), default="narrow",
+                   help="narrow: 2-10-1 on sin(2 x1) cos(x2); wide: 16-50-1 on a 16-input smooth target")
+    p.add_argument("--algorithms", default="",
+                   help="propsense algorithms (default scg,lm; wide: lm,scg,bfgs,lbfgs)")
+    p.add_argument("--epochs", type=int, default=0,
+                   help="epochs for the algorithms other than scg and lm (default: --scg-epochs)")
     p.add_argument("--rows", type=int, default=10000)
     p.add_argument("--noise", type=float, default=0.02)
     p.add_argument("--data-seed", type=int, default=2024)
@@ -182,14 +208,21 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     factors = [float(v) for v in args.factors.split(",") if v]
     seeds = [int(v) for v in args.seeds.split(",")]
+    global HIDDEN
+    wide = args.problem == "wide"
+    HIDDEN = 50 if wide else 10
+    algorithms = [a for a in (args.algorithms or ("lm,scg,bfgs,lbfgs" if wide else "scg,lm")).split(",") if a]
+    epochs_of = {"scg": args.scg_epochs, "lm": args.lm_epochs}
 
-    x, t, split, csv, files = make_dataset(args.rows, args.noise, args.data_seed, out_dir)
+    x, t, split, csv, files = make_dataset(args.rows, args.noise, args.data_seed, out_dir, wide)
+    n_inputs = x.shape[1]
     sx, st = mapminmax(x[split["train"]]), mapminmax(t[split["train"]])
     xs, ts = sx(x), st(t)
-    print(f"# data: {args.rows} rows, y = sin(2 x1) cos(x2) + N(0, {args.noise}^2), x ~ U[-1,1]^2, "
+    target = "sin(x . a) + 0.5 cos(2 x1 x2)" if wide else "sin(2 x1) cos(x2)"
+    print(f"# data: {args.rows} rows, y = {target} + N(0, {args.noise}^2), x ~ U[-1,1]^{n_inputs}, "
           f"data seed {args.data_seed}; split {len(split['train'])}/{len(split['validation'])}/"
-          f"{len(split['test'])} (index files in {out_dir}); net 2-{HIDDEN}-1 tanh/linear; "
-          f"MSE of targets scaled by mapminmax on training rows", flush=True)
+          f"{len(split['test'])} (index files in {out_dir}); net {n_inputs}-{HIDDEN}-1 tanh/linear; "
+          f"MSE of targets scaled by mapminmax on training rows; one thread each", flush=True)
     noise_floor = args.noise ** 2 * (2.0 / np.ptp(t[split["train"]])) ** 2
     print(f"# noise floor in scaled units: {noise_floor:.6g}", flush=True)
 
@@ -204,8 +237,9 @@ def main():
               f"final val MSE {sk_final:.6g}, min val MSE {sk[0][1].min():.6g}", flush=True)
         if args.check_prefix and seed == seeds[0]:
             check_prefix(xs, ts, split, seed, [int(v) for v in args.check_prefix.split(",")], sk[0][1])
-        for algorithm, epochs in (("scg", args.scg_epochs), ("lm", args.lm_epochs)):
-            ps = [run_propsense(args.propsense, csv, files, algorithm, seed, epochs, out_dir)
+        for algorithm in algorithms:
+            epochs = epochs_of.get(algorithm, args.epochs or args.scg_epochs)
+            ps = [run_propsense(args.propsense, csv, files, algorithm, seed, epochs, out_dir, n_inputs)
                   for _ in range(args.repeats)]
             assert all(np.array_equal(q[1], ps[0][1]) for q in ps), "propsense not deterministic"
             n = min(len(q[0]) for q in ps)
@@ -223,17 +257,18 @@ def main():
                   + " ".join(f"{k}={v:.6g}" for k, v in tt.items()), flush=True)
 
     print("\nwall time (s) to first reach the target validation MSE; ratio = sklearn / propsense")
-    print(f"{'seed':>4} {'target':>10} {'MSE':>10} {'sklearn':>9} {'scg':>9} {'lm':>9} "
-          f"{'sk/scg':>8} {'sk/lm':>8}")
+    print(f"{'seed':>4} {'target':>10} {'MSE':>10} {'sklearn':>9} "
+          + " ".join(f"{a:>9}" for a in algorithms) + " " + " ".join(f"{'sk/' + a:>9}" for a in algorithms))
     for seed, label, target, tt in rows:
-        sk, scg, lm = tt["sklearn-lbfgs"], tt["propsense-scg"], tt["propsense-lm"]
-        print(f"{seed:>4} {label:>10} {target:10.4g} {sk:9.4f} {scg:9.4f} {lm:9.4f} "
-              f"{sk / scg:8.1f} {sk / lm:8.1f}")
+        sk = tt["sklearn-lbfgs"]
+        times = [tt[f"propsense-{a}"] for a in algorithms]
+        print(f"{seed:>4} {label:>10} {target:10.4g} {sk:9.4f} " + " ".join(f"{v:9.4f}" for v in times)
+              + " " + " ".join(f"{sk / v:9.1f}" for v in times))
     print("\nover seeds (seeds where both reached the target): median and geometric mean of the "
           "ratio; count with ratio >= 5")
     for label in dict.fromkeys(r[1] for r in rows):
         cells = []
-        for name in ("propsense-scg", "propsense-lm"):
+        for name in (f"propsense-{a}" for a in algorithms):
             ratio = np.array([tt["sklearn-lbfgs"] / tt[name] for _, lab, _, tt in rows if lab == label])
             ratio = ratio[np.isfinite(ratio)]
             cells.append(f"sk/{name[10:]}: " + (f"median {np.median(ratio):5.1f} geomean "
