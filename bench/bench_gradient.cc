@@ -186,7 +186,8 @@ double WallNow() {
 
 // Best wall time of one Evaluate(x, &cost, &gradient) on `threads` threads; *chunks gets the
 // chunk count the default threshold would choose for that many threads.
-double WallEpoch(int hidden, Eigen::Index rows, int threads, double seconds, int* chunks) {
+double WallEpoch(int hidden, Eigen::Index rows, int threads, double seconds, int* chunks,
+                 double* critical) {
   NetworkSpec spec;
   spec.num_inputs = 2;
   spec.hidden_sizes = {hidden};
@@ -211,12 +212,14 @@ double WallEpoch(int hidden, Eigen::Index rows, int threads, double seconds, int
   NetworkObjective objective(spec, inputs, targets, options);
   objective.Evaluate(x, &cost, &gradient);  // warm-up
   double best = 1e300;
+  *critical = 1e300;
   const double start = WallNow();
   int runs = 0;
   while (runs < 3 || WallNow() - start < seconds) {
     const double t = WallNow();
     objective.Evaluate(x, &cost, &gradient);
     best = std::min(best, WallNow() - t);
+    *critical = std::min(*critical, objective.last_critical_path_cpu_seconds());
     ++runs;
   }
   return best;
@@ -325,18 +328,23 @@ int main(int argc, char** argv) {
                   "%.1f us; threshold %.3g work units per chunk\n",
                   threads, best * 1e6, sum / repeats * 1e6, propsense::train::kMinWorkPerChunk);
     }
-    std::printf("%-8s %9s %12s %12s %8s %14s\n", "net", "rows", "1 thread s", "N threads s",
-                "speedup", "default chunks");
+    std::printf("# wall: best wall time; cpu: best critical-path CPU time (the slowest chunk's "
+                "thread CPU time: the wall time on an idle machine, less the thread starts)\n");
+    std::printf("%-8s %9s %10s %10s %8s %10s %10s %8s %14s\n", "net", "rows", "wall 1t",
+                "wall Nt", "speedup", "cpu 1t", "cpu Nt", "speedup", "default chunks");
     for (long h : hidden) {
       for (long n : scaling_rows) {
         int chunks = 1;
         int ignored = 1;
-        const double t1 = WallEpoch(static_cast<int>(h), n, 1, seconds, &ignored);
-        const double tn = WallEpoch(static_cast<int>(h), n, threads, seconds, &chunks);
-        std::printf("2-%ld-1   %9ld %12.4g %12.4g %8.2f %14d\n", h, n, t1, tn, t1 / tn, chunks);
+        double c1 = 0.0;
+        double cn = 0.0;
+        const double t1 = WallEpoch(static_cast<int>(h), n, 1, seconds, &ignored, &c1);
+        const double tn = WallEpoch(static_cast<int>(h), n, threads, seconds, &chunks, &cn);
+        std::printf("2-%ld-1   %9ld %10.4g %10.4g %8.2f %10.4g %10.4g %8.2f %14d\n", h, n, t1,
+                    tn, t1 / tn, c1, cn, c1 / cn, chunks);
         std::printf("RESULT impl=propsense-threads net=2-%ld-1 rows=%ld threads=%d t1_s=%.6g "
-                    "tn_s=%.6g speedup=%.4g\n",
-                    h, n, threads, t1, tn, t1 / tn);
+                    "tn_s=%.6g speedup=%.4g cpu1_s=%.6g cpun_s=%.6g cpu_speedup=%.4g\n",
+                    h, n, threads, t1, tn, t1 / tn, c1, cn, c1 / cn);
       }
     }
   }

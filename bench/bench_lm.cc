@@ -26,6 +26,7 @@
 #include "propsense/train/minimizer.h"
 #include "propsense/train/network.h"
 #include "propsense/train/network_objective.h"
+#include "propsense/train/parallel.h"
 
 namespace {
 
@@ -103,23 +104,28 @@ NetworkObjectiveOptions OptionsFor(const Variant& v) {
   return o;
 }
 
-// Best wall time of one EvaluateNormalEquations call.
+// Best wall time of one EvaluateNormalEquations call; *critical gets the best critical-path CPU
+// time (the slowest chunk's thread CPU time: the wall time on an idle machine, without the
+// thread starts).
 double TimeNormalEquations(NetworkObjective& objective, const Vector& x, double seconds,
-                           double* check) {
+                           double* check, double* critical = nullptr) {
   Vector jt_r;
   Matrix jt_j;
   double sse = 0.0;
   objective.EvaluateNormalEquations(x, &sse, &jt_r, &jt_j);  // warm-up, sizes the outputs
   double best = 1e300;
+  double best_critical = 1e300;
   const double start = Now();
   int runs = 0;
   while (runs < 2 || Now() - start < seconds) {
     const double t = Now();
     objective.EvaluateNormalEquations(x, &sse, &jt_r, &jt_j);
     best = std::min(best, Now() - t);
+    best_critical = std::min(best_critical, objective.last_critical_path_cpu_seconds());
     ++runs;
   }
   *check = jt_j.trace();
+  if (critical != nullptr) *critical = best_critical;
   return best;
 }
 
@@ -263,29 +269,45 @@ int main(int argc, char** argv) {
   if (scaling) {
     std::printf("\nthread scaling of the normal equations (BLAS path), wall s; threshold %.3g work "
                 "units per chunk\n", propsense::train::kMinWorkPerChunk);
-    std::printf("%-8s %8s %10s %10s %8s %7s\n", "net", "rows", "1 thread", "2 threads", "speedup",
-                "chunks");
-    for (const std::string& net : {std::string("2-10-1"), std::string("2-30-1")}) {
+    std::printf("# wall: best wall time; cpu: best critical-path CPU time (the slowest chunk's "
+                "thread CPU time, what the wall time would be on an idle machine less the thread "
+                "starts); ParallelFor start + join, 2 threads: best %.1f us\n", [] {
+                  double best = 1e300;
+                  for (int r = 0; r < 300; ++r) {
+                    const double t = Now();
+                    propsense::ParallelFor(2, 2, [](int) {});
+                    best = std::min(best, Now() - t);
+                  }
+                  return best * 1e6;
+                }());
+    std::printf("%-8s %8s %10s %10s %8s %10s %10s %8s %7s\n", "net", "rows", "wall 1t", "wall 2t",
+                "speedup", "cpu 1t", "cpu 2t", "speedup", "chunks");
+    for (const std::string& net : {std::string("2-10-1"), std::string("2-30-1"),
+                                   std::string("16-50-1")}) {
       const NetworkSpec spec = ParseNet(net);
       for (const std::string& rt : scaling_text) {
         const Eigen::Index rows = std::stol(rt);
+        if (spec.num_inputs > 2 && rows > 100000) continue;  // 16-50-1: 25 s a call at 1M rows
         Matrix x_data;
         Matrix t_data;
         MakeData(spec.num_inputs, rows, &x_data, &t_data);
         Vector x;
         propsense::train::InitializeParameters(spec, InitializationOptions{}, &x);
         double times[2] = {0, 0};
+        double cpu[2] = {0, 0};
         double trace = 0.0;
         int chunks = 1;
         for (int v = 0; v < 2; ++v) {
           NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[2 + v]));
-          times[v] = TimeNormalEquations(objective, x, seconds, &trace);
+          times[v] = TimeNormalEquations(objective, x, seconds, &trace, &cpu[v]);
           chunks = objective.last_chunks();
         }
-        std::printf("%-8s %8ld %10.4g %10.4g %8.2f %7d\n", net.c_str(), static_cast<long>(rows),
-                    times[0], times[1], times[0] / times[1], chunks);
-        std::printf("RESULT kind=ne_scaling net=%s rows=%ld t1_s=%.6g t2_s=%.6g\n", net.c_str(),
-                    static_cast<long>(rows), times[0], times[1]);
+        std::printf("%-8s %8ld %10.4g %10.4g %8.2f %10.4g %10.4g %8.2f %7d\n", net.c_str(),
+                    static_cast<long>(rows), times[0], times[1], times[0] / times[1], cpu[0],
+                    cpu[1], cpu[0] / cpu[1], chunks);
+        std::printf("RESULT kind=ne_scaling net=%s rows=%ld t1_s=%.6g t2_s=%.6g cpu1_s=%.6g "
+                    "cpu2_s=%.6g\n",
+                    net.c_str(), static_cast<long>(rows), times[0], times[1], cpu[0], cpu[1]);
       }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -91,6 +92,13 @@ constexpr Eigen::Index kBlockDoubles = 8192;  // 64 KiB
 // The BLAS path's Jacobian slices: dsyrk reaches its peak for inner dimensions of a few hundred
 // (its own packing makes the slice's size in cache secondary); 2 MiB per chunk.
 constexpr Eigen::Index kBlasJacobianDoubles = 262144;
+
+// CPU time of the calling thread (for the critical-path figure of benchmarks).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
@@ -266,20 +274,30 @@ void NetworkObjective::RunChunks(int chunks, const Body& body) {
   };
   last_chunks_ = chunks;
   last_thread_start_failed_ = false;
+  auto timed = [&](int c, Eigen::Index begin, Eigen::Index end) {
+    const double start = ThreadCpuSeconds();
+    body(c, begin, end);
+    workspaces_[static_cast<std::size_t>(c)].cpu_seconds = ThreadCpuSeconds() - start;
+  };
   if (chunks == 1) {
-    body(0, Eigen::Index{0}, n);
-    return;
+    timed(0, Eigen::Index{0}, n);
+  } else {
+    const ParallelForReport report = ParallelFor(
+        chunks, chunks,
+        [&](int c) {
+          Eigen::Index begin = 0;
+          Eigen::Index end = 0;
+          range(c, &begin, &end);
+          timed(c, begin, end);
+        },
+        start_thread_);
+    last_thread_start_failed_ = report.start_failed;
   }
-  const ParallelForReport report = ParallelFor(
-      chunks, chunks,
-      [&](int c) {
-        Eigen::Index begin = 0;
-        Eigen::Index end = 0;
-        range(c, &begin, &end);
-        body(c, begin, end);
-      },
-      start_thread_);
-  last_thread_start_failed_ = report.start_failed;
+  last_critical_path_cpu_seconds_ = 0.0;
+  for (int c = 0; c < chunks; ++c) {
+    last_critical_path_cpu_seconds_ = std::max(
+        last_critical_path_cpu_seconds_, workspaces_[static_cast<std::size_t>(c)].cpu_seconds);
+  }
 }
 
 // Internally a block's values are stored neuron by neuron (block_size_ x rows, column-major), so

@@ -121,6 +121,10 @@ class NetworkObjective final : public LeastSquaresFunction {
   // The chunks (threads) the last evaluation used, and whether a thread start failed in it.
   int last_chunks() const { return last_chunks_; }
   bool last_thread_start_failed() const { return last_thread_start_failed_; }
+  // The largest CPU time one chunk took in the last evaluation (its thread's CPU clock): the
+  // critical path, which is the evaluation's wall time on an otherwise idle machine (plus the
+  // thread starts). For benchmarks on shared machines, where wall time measures the load.
+  double last_critical_path_cpu_seconds() const { return last_critical_path_cpu_seconds_; }
   // Whether the normal equations go through the BLAS (options.use_blas and built with it).
   bool uses_blas() const { return use_blas_; }
   // Whether the first layer's J^T J block comes from the pair products.
@@ -146,6 +150,7 @@ class NetworkObjective final : public LeastSquaresFunction {
     Matrix input_pairs;               // jacobian_block_size_ x (n_in+1)(n_in+2)/2: x_a x_b
     Matrix pair_gram;                 // delta_pairs^T input_pairs, summed over the chunk
     double sse = 0.0;
+    double cpu_seconds = 0.0;  // thread CPU time of this chunk in the last evaluation
   };
 
   void Initialize();
@@ -194,6 +199,7 @@ class NetworkObjective final : public LeastSquaresFunction {
   double last_mse_ = 0.0;
   int last_chunks_ = 1;
   bool last_thread_start_failed_ = false;
+  double last_critical_path_cpu_seconds_ = 0.0;
   std::vector<Workspace> workspaces_;  // one per chunk (threads_ of them at most)
 };
 
