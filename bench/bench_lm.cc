@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -38,6 +39,12 @@ using propsense::train::NetworkObjective;
 using propsense::train::NetworkObjectiveOptions;
 using propsense::train::NetworkSpec;
 using propsense::train::Vector;
+
+double CpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -132,18 +139,23 @@ double TimeNormalEquations(NetworkObjective& objective, const Vector& x, double 
 // Wall time per epoch of trainlm (MATLAB defaults, no validation set) for `epochs` epochs from
 // the same initial weights; best of two runs.
 double TimeLmEpoch(NetworkObjective& objective, const Vector& x0, int epochs, int* done,
-                   double* solves_per_epoch) {
+                   double* solves_per_epoch, double* cpu_per_epoch) {
   MinimizerOptions options;
   options.algorithm = Algorithm::kLevenbergMarquardt;
   options.stopping.max_epochs = epochs;
   options.stopping.max_fail = 0;
   options.stopping.min_gradient = 0.0;
   double best = 1e300;
+  *cpu_per_epoch = 1e300;
   for (int run = 0; run < 2; ++run) {
     Vector x = x0;
     const double t = Now();
+    const double c = CpuNow();
     const auto summary = propsense::train::Minimize(objective, options, &x);
     const double elapsed = Now() - t;
+    if (summary.epochs > 0) {
+      *cpu_per_epoch = std::min(*cpu_per_epoch, (CpuNow() - c) / summary.epochs);
+    }
     *done = summary.epochs;
     // One cost evaluation per damped solve (trainlm tries mu until the cost falls), plus the start.
     *solves_per_epoch = static_cast<double>(summary.num_cost_evaluations - 1) /
@@ -237,8 +249,10 @@ int main(int argc, char** argv) {
   if (epoch) {
     std::printf("\none trainlm epoch (%d epochs from the same start, MATLAB defaults), wall s per epoch; solves = damped solves (Eigen LLT, in levenberg_marquardt.cc) per epoch\n",
                 epochs);
-    std::printf("%-8s %8s %10s %10s %10s %10s %8s %8s %7s\n", "net", "rows", "eigen", "dsyrk",
-                "blas", "blas-2t", "e/blas", "e/2t", "solves");
+    std::printf("# cpu: process CPU time per epoch of the one-thread variants (robust to load)\n");
+    std::printf("%-8s %8s %10s %10s %10s %10s %8s %8s %7s %10s %10s %8s\n", "net", "rows", "eigen",
+                "dsyrk", "blas", "blas-2t", "e/blas", "e/2t", "solves", "cpu eigen", "cpu blas",
+                "e/blas");
     for (const std::string& net : nets) {
       const NetworkSpec spec = ParseNet(net);
       for (const std::string& rt : rows_text) {
@@ -251,17 +265,20 @@ int main(int argc, char** argv) {
         double times[kNumVariants] = {};
         int done[kNumVariants] = {};
         double solves = 0.0;
+        double cpu[kNumVariants] = {};
         for (int v = 0; v < kNumVariants; ++v) {
           NetworkObjective objective(spec, x_data, t_data, OptionsFor(kVariants[v]));
-          times[v] = TimeLmEpoch(objective, x, epochs, &done[v], &solves);
+          times[v] = TimeLmEpoch(objective, x, epochs, &done[v], &solves, &cpu[v]);
         }
-        std::printf("%-8s %8ld %10.4g %10.4g %10.4g %10.4g %8.2f %8.2f %7.1f\n", net.c_str(),
-                    static_cast<long>(rows), times[0], times[1], times[2], times[3],
-                    times[0] / times[2], times[0] / times[3], solves);
+        std::printf("%-8s %8ld %10.4g %10.4g %10.4g %10.4g %8.2f %8.2f %7.1f %10.4g %10.4g %8.2f\n",
+                    net.c_str(), static_cast<long>(rows), times[0], times[1], times[2], times[3],
+                    times[0] / times[2], times[0] / times[3], solves, cpu[0], cpu[2],
+                    cpu[0] / cpu[2]);
         std::printf("RESULT kind=lm_epoch net=%s rows=%ld epochs=%d eigen_s=%.6g dsyrk_s=%.6g "
-                    "blas_s=%.6g blas2t_s=%.6g solves_per_epoch=%.3g\n",
+                    "blas_s=%.6g blas2t_s=%.6g solves_per_epoch=%.3g cpu_eigen_s=%.6g "
+                    "cpu_blas_s=%.6g\n",
                     net.c_str(), static_cast<long>(rows), done[2], times[0], times[1], times[2],
-                    times[3], solves);
+                    times[3], solves, cpu[0], cpu[2]);
       }
     }
   }
