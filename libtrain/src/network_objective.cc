@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <utility>
