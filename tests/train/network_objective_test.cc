@@ -120,7 +120,9 @@ TEST(NetworkObjective, NormalEquationsMatchAFiniteDifferenceJacobianForEveryConf
   }
 }
 
-TEST(NetworkObjective, EverySimdKernelSetGivesTheSameCheckedGradient) {
+// One test per SIMD kernel set (1 = AVX2+FMA, 2 = AVX-512F) against the SSE2 kernel and central
+// differences; a CPU without the instructions shows the test as SKIPPED with the reason.
+void ExpectKernelMatchesSse2(int kernel, const char* name) {
   NetworkSpec spec;
   spec.num_inputs = 3;
   spec.hidden_sizes = {6, 5};
@@ -134,17 +136,26 @@ TEST(NetworkObjective, EverySimdKernelSetGivesTheSameCheckedGradient) {
   ASSERT_TRUE(SetNetworkKernelForTesting(0));
   objective.Evaluate(x, &reference_cost, &reference);
   EXPECT_TRUE(CheckGradient(objective, x, {1e-6, 1e-7}).passed) << NetworkKernelName();
-  for (int kernel : {1, 2}) {
-    if (!SetNetworkKernelForTesting(kernel)) continue;
-    double cost = 0.0;
-    Vector gradient;
-    objective.Evaluate(x, &cost, &gradient);
-    EXPECT_NEAR(cost, reference_cost, 1e-14) << NetworkKernelName();
-    EXPECT_LT((gradient - reference).cwiseAbs().maxCoeff(), 1e-13) << NetworkKernelName();
-    const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
-    EXPECT_TRUE(check.passed) << NetworkKernelName() << ": " << check.ToString();
+  if (!SetNetworkKernelForTesting(kernel)) {
+    ASSERT_TRUE(SetNetworkKernelForTesting(-1));
+    GTEST_SKIP() << "this CPU lacks " << name << "; its kernel cannot run here";
   }
+  double cost = 0.0;
+  Vector gradient;
+  objective.Evaluate(x, &cost, &gradient);
+  EXPECT_NEAR(cost, reference_cost, 1e-14) << NetworkKernelName();
+  EXPECT_LT((gradient - reference).cwiseAbs().maxCoeff(), 1e-13) << NetworkKernelName();
+  const GradientCheckResult check = CheckGradient(objective, x, {1e-6, 1e-7});
+  EXPECT_TRUE(check.passed) << NetworkKernelName() << ": " << check.ToString();
   ASSERT_TRUE(SetNetworkKernelForTesting(-1));
+}
+
+TEST(NetworkObjective, Avx2KernelGivesTheSse2CheckedGradient) {
+  ExpectKernelMatchesSse2(1, "AVX2+FMA");
+}
+
+TEST(NetworkObjective, Avx512KernelGivesTheSse2CheckedGradient) {
+  ExpectKernelMatchesSse2(2, "AVX-512F");
 }
 
 TEST(NetworkObjective, WideLayersWithRaggedNeuronBlocksHaveCorrectGradients) {
