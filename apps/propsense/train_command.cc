@@ -1,11 +1,17 @@
 // `propsense train`: trains a soft-sensor network on a CSV file and writes a model file.
 // Parses options into train::TrainOptions, calls train::TrainNetwork, prints the summary.
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
+#include <signal.h>
+
 #include "command.h"
 #include "propsense/train/atomic_file.h"
+#include "propsense/train/checkpoint.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
 #include "propsense/train/metrics.h"
@@ -25,13 +31,81 @@ struct TrainArgs {
   std::optional<double> goal, min_grad, time_s, learning_rate, momentum;
   double regularization = 0.0;
   bool legacy_2002 = false, json = false, quiet = false;
+  std::string init, checkpoint, resume, stop = "max_fail";
+  bool refit_scalers = false;
+  int checkpoint_every = 0, strip = 5;
+  double min_progress = 0.0;
 };
+
+// SIGINT/SIGTERM during a checkpointed training: raise the flag the trainers poll at every
+// epoch end, and put the previous handler back so that a second signal ends the process as
+// before (with the temporary files removed).
+std::atomic<bool> g_interrupt{false};
+struct sigaction g_previous_int {}, g_previous_term {};
+
+extern "C" void RaiseInterrupt(int signal_number) {
+  g_interrupt.store(true);
+  ::sigaction(SIGINT, &g_previous_int, nullptr);
+  ::sigaction(SIGTERM, &g_previous_term, nullptr);
+  (void)signal_number;
+}
+
+class InterruptScope {
+ public:
+  InterruptScope() {
+    static_assert(std::atomic<bool>::is_always_lock_free);
+    g_interrupt.store(false);
+    struct sigaction action {};
+    action.sa_handler = RaiseInterrupt;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &g_previous_int);
+    ::sigaction(SIGTERM, &action, &g_previous_term);
+  }
+  ~InterruptScope() {
+    ::sigaction(SIGINT, &g_previous_int, nullptr);
+    ::sigaction(SIGTERM, &g_previous_term, nullptr);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+};
+
+// --stop max_fail | gl:ALPHA | pq:ALPHA | up:S (Prechelt 1998).
+void ParseStopRule(const std::string& text, train::StoppingCriteria* stop) {
+  const std::string expected =
+      "expected max_fail, gl:ALPHA, pq:ALPHA (ALPHA > 0) or up:S (S an integer >= 1)";
+  if (text == "max_fail" || text == "maxfail") {
+    stop->validation_rule = train::ValidationRule::kMaxFail;
+    return;
+  }
+  const std::size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  const std::string value = colon == std::string::npos ? std::string() : text.substr(colon + 1);
+  double v = 0.0;
+  if (colon == std::string::npos || !train::ParseDouble(value, &v) || !(v > 0.0) ||
+      !std::isfinite(v)) {
+    throw InputError("--stop '" + text + "': " + expected);
+  }
+  if (kind == "gl" || kind == "pq") {
+    stop->validation_rule = kind == "gl" ? train::ValidationRule::kGeneralizationLoss
+                                         : train::ValidationRule::kProgressQuotient;
+    stop->rule_alpha = v;
+  } else if (kind == "up" && v == std::floor(v) && v <= 1e6) {
+    stop->validation_rule = train::ValidationRule::kUpStrips;
+    stop->rule_strips = static_cast<int>(v);
+  } else {
+    throw InputError("--stop '" + text + "': " + expected);
+  }
+}
 
 // Never a bare nan/inf (metrics.h FormatMetric).
 std::string Format(double v) { return train::FormatMetric(v, 4); }
 
 void PrintText(const train::TrainReport& r, const std::string& out) {
   const train::TrainingSummary& s = r.summary;
+  if (r.interrupted) {
+    std::cout << "interrupted: " << r.restarts_pending << " restart(s) not begun; the model holds "
+              << "the best weights so far; resume with --resume and the checkpoint\n";
+  }
   std::cout << s.algorithm << ": " << train::ToString(s.stop_reason) << " (" << s.message
             << ") after " << s.epochs << " epochs, best epoch " << s.best_epoch << ", "
             << Format(r.training_time_s) << " s\n";
@@ -106,6 +180,26 @@ CommandRun SetupTrain(CLI::App& parent) {
       ->capture_default_str();
   cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
                 "MATLAB NNT 4 (2002) defaults: for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6");
+  cmd->add_option("--stop", a->stop,
+                  "validation stop rule: max_fail (MATLAB), or Prechelt's gl:ALPHA, pq:ALPHA, up:S")
+      ->capture_default_str();
+  AddInteger(cmd, "--strip", a->strip, "epochs per training strip for gl/pq/up and --min-progress", 1,
+             1000000)
+      ->capture_default_str();
+  cmd->add_option("--min-progress", a->min_progress,
+                  "stop when Prechelt's training progress P_strip falls below this (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--init", a->init, "start from this model's weights (and scalers)");
+  cmd->add_flag("--refit-scalers", a->refit_scalers, "with --init: fit the scalers on --data");
+  cmd->add_option("--checkpoint", a->checkpoint,
+                  "checkpoint file: the whole training state, written atomically; SIGINT/SIGTERM "
+                  "stop the run cleanly and write it");
+  AddInteger(cmd, "--checkpoint-every", a->checkpoint_every,
+             "epochs between checkpoints (0: only on SIGINT/SIGTERM)", 0,
+             std::numeric_limits<int>::max())
+      ->capture_default_str();
+  cmd->add_option("--resume", a->resume,
+                  "continue the run of this checkpoint (give the same options again)");
   cmd->add_option("--out", a->out, "model file to write (JSON)")->required();
   cmd->add_option("--record", a->record, "per-epoch training record CSV to write");
   cmd->add_flag("--json", a->json, "print one JSON summary object");
@@ -117,11 +211,19 @@ CommandRun SetupTrain(CLI::App& parent) {
     const train::DivisionSpec division = train::ParseDivision(a->division);
     // Before any work: no output may overwrite an input or another output, and both folders
     // must exist (a bad --record is found before the model is touched).
-    std::vector<NamedPath> inputs = {{"--data", a->data}};
+    std::vector<NamedPath> inputs = {{"--data", a->data}, {"--init", a->init}};
     for (const std::string* index : {&division.train_file, &division.validation_file, &division.test_file}) {
       inputs.push_back({"--division", *index});
     }
+    // The checkpoint may be the file resumed from (a resumed run goes on checkpointing there).
+    CheckOutputPaths(inputs, {{"--out", a->out}, {"--record", a->record}, {"--checkpoint", a->checkpoint}});
+    inputs.push_back({"--resume", a->resume});
     CheckOutputPaths(inputs, {{"--out", a->out}, {"--record", a->record}});
+    if (a->checkpoint_every > 0 && a->checkpoint.empty()) {
+      throw InputError("--checkpoint-every " + std::to_string(a->checkpoint_every) +
+                       " needs --checkpoint FILE");
+    }
+    if (a->refit_scalers && a->init.empty()) throw InputError("--refit-scalers needs --init MODEL");
     std::vector<std::string> text_columns;
     if (division.method == train::DivisionMethod::kColumn) text_columns.push_back(division.column);
     const train::Table table = train::ReadDataCsv(a->data, text_columns, &hash);
@@ -170,6 +272,27 @@ CommandRun SetupTrain(CLI::App& parent) {
       o.minimizer.gradient_descent.momentum = *a->momentum;
       o.incremental_options.momentum = *a->momentum;
     }
+    ParseStopRule(a->stop, &stop);
+    stop.strip_length = a->strip;
+    if (!(a->min_progress >= 0.0) || !std::isfinite(a->min_progress)) {
+      throw InputError("--min-progress must be finite and >= 0");
+    }
+    stop.min_training_progress = a->min_progress;
+    if (!a->init.empty()) {
+      o.initial_model = train::LoadModel(a->init);
+      o.refit_scalers = a->refit_scalers;
+    }
+    if (!a->resume.empty()) {
+      o.resume = train::LoadCheckpoint(a->resume);
+      o.resume_source = a->resume;
+    }
+    o.checkpoint_path = a->checkpoint;
+    o.checkpoint_every = a->checkpoint_every;
+    std::unique_ptr<InterruptScope> interrupt_scope;
+    if (!a->checkpoint.empty()) {
+      interrupt_scope = std::make_unique<InterruptScope>();
+      o.interrupt = &g_interrupt;
+    }
     train::ProgressLine progress(&std::cerr, ShowProgress(a->quiet || a->json), stop.max_epochs,
                                  o.restarts);
     if (progress.enabled()) {
@@ -178,6 +301,7 @@ CommandRun SetupTrain(CLI::App& parent) {
       };
     }
     const train::TrainReport report = train::TrainNetwork(table, o);
+    interrupt_scope.reset();  // from here a signal ends the process as for every command
     progress.Finish();
     if (!report.success) {
       if (a->json) {
@@ -202,6 +326,12 @@ CommandRun SetupTrain(CLI::App& parent) {
       std::cout << train::TrainReportToJson(report) << "\n";
     } else {
       PrintText(report, a->out);
+    }
+    if (report.interrupted) {
+      // Exit 1 so that a script does not take the model of an unfinished run for the result.
+      std::cerr << "propsense train: interrupted; checkpoint written to " << a->checkpoint
+                << "; continue with --resume " << a->checkpoint << "\n";
+      return kExitRunFailed;
     }
     return kExitOk;
   };

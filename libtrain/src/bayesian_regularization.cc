@@ -65,16 +65,42 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
   EpochValues values;
   values.mu = mu;
   bool running;
-  if (!normal_equations(*x)) {
-    monitor.Start(*x, std::numeric_limits<double>::quiet_NaN(), 0.0, values);
-    running = false;
+  double objective = 0.0;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    mu = state.Scalar("mu");
+    sse = state.Scalar("sse");
+    ssw = state.Scalar("ssw");
+    gamma = state.Scalar("gamma");
+    alpha = state.Scalar("alpha");
+    beta = state.Scalar("beta");
+    objective = state.Scalar("objective");
+    jt_r = state.VectorOf("jt_r", n);
+    jt_j = state.MatrixOf("jt_j", n, n);
   } else {
-    update_hyperparameters();
-    values.effective_parameters = gamma;
-    values.sum_squared_weights = ssw;
-    running = monitor.Start(*x, sse / num_errors, gradient_norm(), values);
+    if (!normal_equations(*x)) {
+      monitor.Start(*x, std::numeric_limits<double>::quiet_NaN(), 0.0, values);
+      running = false;
+    } else {
+      update_hyperparameters();
+      values.effective_parameters = gamma;
+      values.sum_squared_weights = ssw;
+      running = monitor.Start(*x, sse / num_errors, gradient_norm(), values);
+    }
+    objective = beta * sse + alpha * ssw;  // F = beta E_D + alpha E_W
   }
-  double objective = beta * sse + alpha * ssw;  // F = beta E_D + alpha E_W
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["mu"] = mu;
+    state->scalars["sse"] = sse;
+    state->scalars["ssw"] = ssw;
+    state->scalars["gamma"] = gamma;
+    state->scalars["alpha"] = alpha;
+    state->scalars["beta"] = beta;
+    state->scalars["objective"] = objective;
+    state->vectors["jt_r"] = jt_r;
+    state->matrices["jt_j"] = jt_j;
+  });
   while (running) {
     bool accepted = false;
     double trial_ssw = 0.0, trial_objective = 0.0;

@@ -24,9 +24,27 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
   Vector x_new(n), gradient_new(n);
   Vector s(n), y(n), hy(n), direction(n);
   Matrix inverse_hessian = Matrix::Identity(n, n);
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient);
-  direction = -gradient;
   double previous_cost_change = 0.0;
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    direction = state.VectorOf("direction", n);
+    inverse_hessian = state.MatrixOf("inverse_hessian", n, n);
+    previous_cost_change = state.Scalar("previous_cost_change");
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient);
+    direction = -gradient;
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["direction"] = direction;
+    state->matrices["inverse_hessian"] = inverse_hessian;
+    state->scalars["previous_cost_change"] = previous_cost_change;
+  });
   while (running) {
     const LineSearchResult found = internal::SearchAlongDirection(
         line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,

@@ -43,14 +43,46 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
   bool have_restart_pair = false;
   bool restart_pair_pending = false;
   int epochs_since_restart = 0;
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient);
-  direction = -gradient;
   Vector next(n);
-  if (powell_beale) {  // the starting steepest-descent direction is the first restart
-    restart_direction = direction / direction.norm();
-    restart_pair_pending = true;
-  }
   double previous_cost_change = 0.0;
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    direction = state.VectorOf("direction", n);
+    previous_cost_change = state.Scalar("previous_cost_change");  // the first trial step
+    if (powell_beale) {
+      restart_direction = state.VectorOf("restart_direction", n);
+      restart_gradient_change = state.VectorOf("restart_gradient_change", n);
+      have_restart_pair = state.Scalar("have_restart_pair") != 0.0;
+      restart_pair_pending = state.Scalar("restart_pair_pending") != 0.0;
+      epochs_since_restart = static_cast<int>(state.Scalar("epochs_since_restart"));
+    }
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient);
+    direction = -gradient;
+    if (powell_beale) {  // the starting steepest-descent direction is the first restart
+      restart_direction = direction / direction.norm();
+      restart_pair_pending = true;
+    }
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["direction"] = direction;
+    state->scalars["previous_cost_change"] = previous_cost_change;
+    if (powell_beale) {
+      state->vectors["restart_direction"] = restart_direction;
+      // Only meaningful once a restart pair exists; zero-filled before, so the file stays finite.
+      state->vectors["restart_gradient_change"] =
+          have_restart_pair ? restart_gradient_change : Vector(Vector::Zero(n));
+      state->scalars["have_restart_pair"] = have_restart_pair ? 1.0 : 0.0;
+      state->scalars["restart_pair_pending"] = restart_pair_pending ? 1.0 : 0.0;
+      state->scalars["epochs_since_restart"] = epochs_since_restart;
+    }
+  });
   while (running) {
     if (powell_beale) direction /= direction.norm();  // traincgb normalises (ref §2c)
     const LineSearchResult found = internal::SearchAlongDirection(

@@ -57,7 +57,23 @@ TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
   Vector gradient_trial(x->size());
   EpochValues values;
   values.step = lr;
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", x->size());
+    step = state.VectorOf("step", x->size());  // momentum's previous change
+    lr = state.Scalar("learning_rate");        // traingda/traingdx adapt it
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["step"] = step;
+    state->scalars["learning_rate"] = lr;
+  });
   while (running) {
     const double lr_used = lr;
     switch (variant) {

@@ -5,9 +5,11 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "propsense/train/epoch_monitor.h"
+#include "propsense/train/error.h"
 
 namespace propsense::train {
 namespace {
@@ -62,11 +64,41 @@ TrainingSummary TrainIncremental(NetworkObjective& objective, const IncrementalO
   values.step = options.learning_rate;
 
   double cost = 0.0;
-  bool ok = objective.Evaluate(*x, &cost, &gradient);
-  monitor.CountCostEvaluations();
-  monitor.CountGradientEvaluations();
-  if (!ok) cost = std::numeric_limits<double>::quiet_NaN();
-  bool running = monitor.Start(*x, cost, gradient.norm(), values);
+  bool ok = true;
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    step = state.VectorOf("step", p);  // momentum's previous change
+    // The sample order carries from epoch to epoch (each shuffle permutes the last order).
+    const std::vector<std::int64_t>& saved = state.IntegersOf("order", order.size());
+    std::vector<bool> seen(order.size(), false);
+    for (std::size_t i = 0; i < saved.size(); ++i) {
+      const std::int64_t v = saved[i];
+      if (v < 0 || v >= n || seen[static_cast<std::size_t>(v)]) {
+        throw InputError("checkpoint: trainer state 'order' is not a permutation of the " +
+                         std::to_string(n) + " training samples (entry " + std::to_string(i) + ")");
+      }
+      seen[static_cast<std::size_t>(v)] = true;
+      order[i] = static_cast<Eigen::Index>(v);
+    }
+    std::istringstream rng_text(state.Text("rng"));
+    rng_text >> rng;  // std::mt19937_64's textual state (the standard's round-trip format)
+    if (rng_text.fail()) throw InputError("checkpoint: trainer state 'rng' is not an mt19937_64 state");
+  } else {
+    ok = objective.Evaluate(*x, &cost, &gradient);
+    monitor.CountCostEvaluations();
+    monitor.CountGradientEvaluations();
+    if (!ok) cost = std::numeric_limits<double>::quiet_NaN();
+    running = monitor.Start(*x, cost, gradient.norm(), values);
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->vectors["step"] = step;
+    state->integers["order"].assign(order.begin(), order.end());
+    std::ostringstream rng_text;
+    rng_text << rng;
+    state->texts["rng"] = rng_text.str();
+  });
   while (running) {
     if (options.shuffle) {
       for (Eigen::Index k = n - 1; k > 0; --k) {  // Fisher–Yates

@@ -105,7 +105,16 @@ TrainingSummary MinimizeLbfgs(DifferentiableFunction& f, const LbfgsOptions& opt
   context.monitor = &monitor;
   context.gradient.resize(n);
   double cost = 0.0;
-  if (!internal::StartAt(f, *x, monitor, &cost, &context.gradient)) return monitor.Finish(x);
+  if (hooks.resume != nullptr) {
+    // NLopt's L-BFGS memory cannot be saved or restored: a resume restarts the memory (and
+    // NLopt's first step) from the checkpointed iterate; the epoch driver's state (record,
+    // best weights, validation failures) continues exactly.
+    if (!monitor.Resume(*hooks.resume, x)) return monitor.Finish(x);
+    cost = hooks.resume->record.back().cost;
+  } else if (!internal::StartAt(f, *x, monitor, &cost, &context.gradient)) {
+    return monitor.Finish(x);
+  }
+  monitor.SetStateWriter([](TrainerState*) {});  // nothing of NLopt's own can be written
   context.best_cost = cost;
   try {
     nlopt::opt optimizer(nlopt::LD_LBFGS, static_cast<unsigned>(n));

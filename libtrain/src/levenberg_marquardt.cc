@@ -51,12 +51,25 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
            std::isfinite(sum_squared) && jt_r.allFinite() && jt_j.allFinite();
   };
   bool running;
-  if (!internal::EvaluateCost(f, *x, monitor, &cost) || !normal_equations(*x)) {
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    mu = state.Scalar("mu");
+    jt_r = state.VectorOf("jt_r", n);
+    jt_j = state.MatrixOf("jt_j", n, n);  // stored, not recomputed: the resume is bit-exact
+  } else if (!internal::EvaluateCost(f, *x, monitor, &cost) || !normal_equations(*x)) {
     monitor.Start(*x, std::numeric_limits<double>::quiet_NaN(), 0.0, values);
     running = false;
   } else {
     running = monitor.Start(*x, cost, gradient_norm(), values);
   }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->scalars["mu"] = mu;
+    state->vectors["jt_r"] = jt_r;
+    state->matrices["jt_j"] = jt_j;
+  });
   while (running) {
     // Increase mu until the cost falls (MATLAB trainlm).
     bool accepted = false;

@@ -23,9 +23,26 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
   Vector gradient(n);
   Vector x_new(n), gradient_new(n);
   Vector s(n), y(n);
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient);
-  Vector direction = -gradient;
+  Vector direction(n);
   double previous_cost_change = 0.0;
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    direction = state.VectorOf("direction", n);
+    previous_cost_change = state.Scalar("previous_cost_change");
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient);
+    direction = -gradient;
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["direction"] = direction;
+    state->scalars["previous_cost_change"] = previous_cost_change;
+  });
   while (running) {
     const LineSearchResult found = internal::SearchAlongDirection(
         line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,

@@ -77,7 +77,23 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
   Vector x_trial(n);
   EpochValues values;
   values.step = delta.maxCoeff();
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    previous_gradient = state.VectorOf("previous_gradient", n);
+    delta = state.VectorOf("delta", n);  // the update values, random start included
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["previous_gradient"] = previous_gradient;
+    state->vectors["delta"] = delta;
+  });
   while (running) {
     // Riedmiller & Braun (1993) update-value rule: adapt each Delta from the sign of g_prev * g.
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -37,15 +37,43 @@ TrainingSummary MinimizeScaledConjugateGradient(DifferentiableFunction& f,
   Vector s(n);
   EpochValues values;
   values.lambda = options.lambda;
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
-  // Step 1 (Moller 1993 §2 / training-reference §2d): r = -grad E, p = r.
-  Vector r = -gradient;
-  Vector p = r;
-  double p_squared = p.squaredNorm();
+  Vector r(n), p(n);
+  double p_squared = 0.0;
   double lambda = options.lambda;
   double lambda_bar = 0.0;
   bool success = true;
   double delta = 0.0;
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    r = state.VectorOf("r", n);
+    p = state.VectorOf("p", n);
+    p_squared = state.Scalar("p_squared");
+    lambda = state.Scalar("lambda");
+    lambda_bar = state.Scalar("lambda_bar");
+    success = state.Scalar("success") != 0.0;
+    delta = state.Scalar("delta");
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+    // Step 1 (Moller 1993 §2 / training-reference §2d): r = -grad E, p = r.
+    r = -gradient;
+    p = r;
+    p_squared = p.squaredNorm();
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["r"] = r;
+    state->vectors["p"] = p;
+    state->scalars["p_squared"] = p_squared;
+    state->scalars["lambda"] = lambda;
+    state->scalars["lambda_bar"] = lambda_bar;
+    state->scalars["success"] = success ? 1.0 : 0.0;
+    state->scalars["delta"] = delta;
+  });
   while (running) {
     // Step 2: second-order information along p when the last step succeeded.
     if (success) {

@@ -44,7 +44,152 @@ std::vector<std::string> Pick(const std::vector<std::string>& names,
   return out;
 }
 
+std::string X(double v) { return FormatExactDouble(v); }
+
+// The --init model against the architecture these options build.
+void CheckInitialModel(const Model& model, const TrainOptions& options, const Dataset& ds,
+                       const NetworkSpec& spec, const Scaler& in_scaler, const Scaler& out_scaler) {
+  const std::string source = "--init model";
+  auto mismatch = [&](const std::string& field, const std::string& model_value,
+                      const std::string& run_value) {
+    throw InputError(source + ": " + field + " differs: the model has " + model_value +
+                     ", this run has " + run_value);
+  };
+  auto join = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) {
+    if (!out.empty()) out += ',';
+    out += n;
+  }
+    return out.empty() ? std::string("(none)") : out;
+  };
+  std::vector<std::string> model_inputs, run_inputs;
+  for (const auto& in : model.inputs) model_inputs.push_back(in.ToString());
+  for (const auto& in : ds.inputs) run_inputs.push_back(in.ToString());
+  if (model_inputs != run_inputs) mismatch("inputs", join(model_inputs), join(run_inputs));
+  if (model.outputs != ds.outputs) mismatch("outputs", join(model.outputs), join(ds.outputs));
+  auto sizes = [](const std::vector<int>& h) {
+    std::string out;
+    for (const int v : h) {
+    if (!out.empty()) out += ',';
+    out += std::to_string(v);
+  }
+    return out.empty() ? std::string("0") : out;
+  };
+  if (model.network.hidden_sizes != spec.hidden_sizes) {
+    mismatch("hidden sizes", sizes(model.network.hidden_sizes), sizes(spec.hidden_sizes));
+  }
+  for (std::size_t l = 0; l < spec.hidden_sizes.size(); ++l) {
+    if (model.network.hidden_activation(l) != spec.hidden_activation(l)) {
+      mismatch("hidden activation of layer " + std::to_string(l + 1),
+               std::string(ToString(model.network.hidden_activation(l))),
+               std::string(ToString(spec.hidden_activation(l))));
+    }
+  }
+  if (model.network.output_activation != spec.output_activation) {
+    mismatch("output activation", std::string(ToString(model.network.output_activation)),
+             std::string(ToString(spec.output_activation)));
+  }
+  if (model.network.shortcut != spec.shortcut) {
+    mismatch("shortcut", model.network.shortcut ? "on" : "off", spec.shortcut ? "on" : "off");
+  }
+  if (model.input_scaler.method != options.input_scaling.method) {
+    mismatch("input scaling", std::string(ToString(model.input_scaler.method)),
+             std::string(ToString(options.input_scaling.method)));
+  }
+  if (model.output_scaler.method != options.output_scaling.method) {
+    mismatch("output scaling", std::string(ToString(model.output_scaler.method)),
+             std::string(ToString(options.output_scaling.method)));
+  }
+  // With refit scalers, the constant features dropped on this data must be the model's.
+  if (model.network.num_inputs != in_scaler.num_kept()) {
+    mismatch("number of network inputs (features kept after removeconstantrows)",
+             std::to_string(model.network.num_inputs), std::to_string(in_scaler.num_kept()));
+  }
+  if (model.network.num_outputs != out_scaler.num_kept()) {
+    mismatch("number of network outputs (outputs kept after removeconstantrows)",
+             std::to_string(model.network.num_outputs), std::to_string(out_scaler.num_kept()));
+  }
+  if (model.weights.size() != spec.num_parameters()) {
+    mismatch("number of weights", std::to_string(model.weights.size()),
+             std::to_string(spec.num_parameters()));
+  }
+}
+
 }  // namespace
+
+Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_hash) {
+  Fingerprint f;
+  auto add = [&f](std::string name, std::string value) { f.emplace_back(std::move(name), std::move(value)); };
+  std::string inputs;
+  for (const auto& in : o.inputs) {
+    if (!inputs.empty()) inputs += ';';
+    inputs += in.ToString();
+  }
+  add("inputs", inputs);
+  std::string outputs;
+  for (const auto& out : o.outputs) {
+    if (!outputs.empty()) outputs += ',';
+    outputs += out;
+  }
+  add("outputs", outputs);
+  add("data_hash", data_hash);
+  add("division", o.division.ToString());
+  add("time_series", o.time_series.time_column + ";" + X(o.time_series.gap_factor) + ";" +
+                         o.time_series.segment_column);
+  std::string hidden;
+  for (const int h : o.hidden_sizes) {
+    if (!hidden.empty()) hidden += ',';
+    hidden += std::to_string(h);
+  }
+  add("hidden_sizes", hidden.empty() ? "0" : hidden);
+  add("hidden_activation", std::string(ToString(o.hidden_activation)));
+  add("output_activation", std::string(ToString(o.output_activation)));
+  add("shortcut", o.shortcut ? "1" : "0");
+  add("initialization", std::string(ToString(o.initialization)) + ";" + X(o.initialization_range));
+  for (const auto* scaling : {&o.input_scaling, &o.output_scaling}) {
+    add(scaling == &o.input_scaling ? "input_scaling" : "output_scaling",
+        std::string(ToString(scaling->method)) + ";" + X(scaling->y_min) + ";" + X(scaling->y_max) +
+            ";" + X(scaling->y_mean) + ";" + X(scaling->y_std) + ";" +
+            (scaling->remove_constant_rows ? "1" : "0") + ";" + X(scaling->max_range));
+  }
+  add("regularization", X(o.regularization));
+  add("algorithm", o.AlgorithmName());
+  const MinimizerOptions& m = o.minimizer;
+  const StoppingCriteria& st = m.stopping;
+  add("stopping", std::to_string(st.max_epochs) + ";" + X(st.goal) + ";" + X(st.max_time_s) + ";" +
+                      (st.min_gradient ? X(*st.min_gradient) : "default") + ";" +
+                      (st.max_fail ? std::to_string(*st.max_fail) : "default"));
+  add("validation_rule", std::string(ToString(st.validation_rule)) + ";" + X(st.rule_alpha) + ";" +
+                             std::to_string(st.rule_strips) + ";" + std::to_string(st.strip_length) +
+                             ";" + X(st.min_training_progress));
+  add("line_search", m.line_search ? std::string(ToString(*m.line_search)) : "default");
+  const LineSearchOptions& ls = m.line_search_options;
+  add("line_search_options", X(ls.scale_tolerance) + ";" + X(ls.alpha) + ";" + X(ls.beta) + ";" +
+                                 X(ls.delta) + ";" + X(ls.gamma) + ";" + X(ls.low_limit) + ";" +
+                                 X(ls.up_limit) + ";" + X(ls.max_step) + ";" + X(ls.min_step) +
+                                 ";" + X(ls.bmax) + ";" + std::to_string(ls.max_iterations));
+  const GradientDescentOptions& gd = m.gradient_descent;
+  add("gradient_descent", X(gd.learning_rate) + ";" + X(gd.momentum) + ";" + X(gd.lr_increase) +
+                              ";" + X(gd.lr_decrease) + ";" + X(gd.max_perf_increase));
+  const RpropOptions& rp = m.rprop;
+  add("rprop", std::to_string(static_cast<int>(rp.variant)) + ";" + X(rp.delta_increase) + ";" +
+                   X(rp.delta_decrease) + ";" + X(rp.delta_initial) + ";" + X(rp.delta_max) + ";" +
+                   X(rp.delta_min) + ";" + X(rp.delta_initial_random_low) + ";" +
+                   X(rp.delta_initial_random_high));
+  add("scg", X(m.scg.sigma) + ";" + X(m.scg.lambda) + ";" + X(m.scg.mu));
+  const LevenbergMarquardtOptions& lm = m.levenberg_marquardt;
+  add("levenberg_marquardt", X(lm.mu) + ";" + X(lm.mu_decrease) + ";" + X(lm.mu_increase) + ";" +
+                                 X(lm.mu_max) + ";" + (m.initial_mu ? X(*m.initial_mu) : "default"));
+  add("lbfgs", std::to_string(m.lbfgs.history));
+  const IncrementalOptions& inc = o.incremental_options;
+  add("incremental", X(inc.learning_rate) + ";" + X(inc.momentum) + ";" + (inc.shuffle ? "1" : "0"));
+  add("seed", std::to_string(o.seed));
+  add("restarts", std::to_string(o.restarts));
+  add("initial_model", o.initial_model ? Fnv1a64Hex(ModelToJson(*o.initial_model)) : "none");
+  add("refit_scalers", o.refit_scalers ? "1" : "0");
+  return f;
+}
 
 std::vector<int> ParseHiddenSizes(std::string_view text) {
   const std::vector<std::string> parts = ParseNameList(text, "hidden sizes");
@@ -108,6 +253,16 @@ bool TrainOptions::IsValid(std::string* error) const {
   if (!input_scaling.IsValid(&sub)) return fail("train.input_scaling: " + sub);
   if (!output_scaling.IsValid(&sub)) return fail("train.output_scaling: " + sub);
   if (!minimizer.IsValid(&sub)) return fail(sub);
+  if (initial_model && restarts != 1) {
+    return fail("train.restarts must be 1 with an initial model (--init): every restart would "
+                "start from the same weights; got " + std::to_string(restarts));
+  }
+  if (checkpoint_every < 0) {
+    return fail("train.checkpoint_every must be >= 0, got " + std::to_string(checkpoint_every));
+  }
+  if (checkpoint_every > 0 && checkpoint_path.empty()) {
+    return fail("train.checkpoint_every needs a checkpoint path (--checkpoint FILE)");
+  }
   if (incremental) {
     IncrementalOptions inc = incremental_options;
     inc.stopping = minimizer.stopping;
@@ -138,8 +293,21 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   // Scalers from the training samples only (MATLAB processes with the training settings).
   const Matrix train_x_raw = Dataset::Columns(ds.features, ds.train);
   const Matrix train_y_raw = Dataset::Columns(ds.targets, ds.train);
-  const Scaler in_scaler = Scaler::Fit(train_x_raw, options.input_scaling, ds.feature_names);
-  const Scaler out_scaler = Scaler::Fit(train_y_raw, options.output_scaling, ds.outputs);
+  const bool model_scalers = options.initial_model && !options.refit_scalers;
+  const Scaler in_scaler =
+      model_scalers ? Scaler::FromParameters(options.initial_model->input_scaler)
+                    : Scaler::Fit(train_x_raw, options.input_scaling, ds.feature_names);
+  const Scaler out_scaler =
+      model_scalers ? Scaler::FromParameters(options.initial_model->output_scaler)
+                    : Scaler::Fit(train_y_raw, options.output_scaling, ds.outputs);
+  if (model_scalers && (in_scaler.parameters().kept.size() != ds.feature_names.size() ||
+                        out_scaler.parameters().kept.size() != ds.outputs.size())) {
+    throw InputError("--init model: its scalers cover " +
+                     std::to_string(in_scaler.parameters().kept.size()) + " features and " +
+                     std::to_string(out_scaler.parameters().kept.size()) +
+                     " outputs, this run has " + std::to_string(ds.feature_names.size()) +
+                     " and " + std::to_string(ds.outputs.size()));
+  }
   report.removed_inputs = Pick(ds.feature_names, in_scaler.removed_rows());
   report.removed_outputs = Pick(ds.outputs, out_scaler.removed_rows());
   if (out_scaler.num_kept() == 0) {
@@ -161,6 +329,29 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   spec.output_activation = options.output_activation;
   spec.shortcut = options.shortcut;
   if (!spec.IsValid(&error)) throw InputError("network: " + error);
+  if (options.initial_model) {
+    CheckInitialModel(*options.initial_model, options, ds, spec, in_scaler, out_scaler);
+  }
+
+  // Checkpoint and resume: one file for all restarts, updated under the mutex.
+  const std::string data_hash =
+      options.data_hash.empty() ? Fnv1a64Hex(FormatCsv(table)) : options.data_hash;
+  TrainingCheckpoint checkpoint;
+  checkpoint.fingerprint = TrainingFingerprint(options, data_hash);
+  if (options.resume) {
+    const std::string source =
+        options.resume_source.empty() ? std::string("checkpoint") : options.resume_source;
+    CheckFingerprint(options.resume->fingerprint, checkpoint.fingerprint, source);
+    if (options.resume->restarts.size() != static_cast<std::size_t>(options.restarts)) {
+      throw InputError(source + ": the checkpoint holds " +
+                       std::to_string(options.resume->restarts.size()) + " restarts, this run has " +
+                       std::to_string(options.restarts));
+    }
+    checkpoint.restarts = options.resume->restarts;
+  } else {
+    checkpoint.restarts.resize(static_cast<std::size_t>(options.restarts));
+  }
+  const bool checkpointing = !options.checkpoint_path.empty();
 
   // Restarts, in parallel; each is deterministic given its seed.
   std::vector<RestartRun> runs(static_cast<std::size_t>(options.restarts));
@@ -178,12 +369,32 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
         if (x_scaled[2].cols() > 0) {
           test = std::make_unique<NetworkObjective>(spec, x_scaled[2], y_scaled[2]);
         }
-        InitializationOptions init;
-        init.method = options.initialization;
-        init.uniform_range = options.initialization_range;
-        init.seed = seed;
         Vector x;
-        InitializeParameters(spec, init, &x);
+        RestartCheckpoint resume_entry;
+        {
+          std::lock_guard<std::mutex> lock(hook_mutex);
+          resume_entry = checkpoint.restarts[static_cast<std::size_t>(k)];
+        }
+        const bool finished_before = resume_entry.status == RestartStatus::kFinished;
+        if (finished_before) {
+          if (resume_entry.weights.size() != spec.num_parameters()) {
+            throw InputError(options.resume_source + ": checkpoint field 'restarts[" +
+                             std::to_string(k) + "].weights' has " +
+                             std::to_string(resume_entry.weights.size()) +
+                             " values, the network has " + std::to_string(spec.num_parameters()));
+          }
+        } else if (options.initial_model) {
+          x = options.initial_model->weights;  // restart 0 (the only one) starts there
+        } else {
+          InitializationOptions init;
+          init.method = options.initialization;
+          init.uniform_range = options.initialization_range;
+          init.seed = seed;
+          InitializeParameters(spec, init, &x);
+        }
+        if (!finished_before && options.interrupt != nullptr && options.interrupt->load()) {
+          return;  // interrupted before this restart began: it stays as the checkpoint has it
+        }
         TrainingHooks hooks;
         if (validation) {
           hooks.validation_cost = [&validation](const Eigen::Ref<const Vector>& w) {
@@ -199,7 +410,22 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
             return options.on_epoch(k, record);
           };
         }
-        if (options.incremental) {
+        hooks.interrupt = options.interrupt;
+        if (checkpointing) {
+          hooks.checkpoint_every = options.checkpoint_every;
+          hooks.on_checkpoint = [&, k](const TrainerState& state) {
+            std::lock_guard<std::mutex> lock(hook_mutex);
+            RestartCheckpoint& entry = checkpoint.restarts[static_cast<std::size_t>(k)];
+            entry.status = RestartStatus::kRunning;
+            entry.state = state;
+            SaveCheckpoint(options.checkpoint_path, checkpoint);
+          };
+        }
+        if (resume_entry.status == RestartStatus::kRunning) hooks.resume = &resume_entry.state;
+        if (finished_before) {
+          run.summary = resume_entry.summary;
+          x = resume_entry.weights;
+        } else if (options.incremental) {
           IncrementalOptions inc = options.incremental_options;
           inc.stopping = options.minimizer.stopping;
           inc.seed = seed;
@@ -210,6 +436,15 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
           run.summary = Minimize(objective, m, &x, hooks);
         }
         run.weights = x;
+        if (!finished_before && run.summary.stop_reason != StopReason::kInterrupted) {
+          std::lock_guard<std::mutex> lock(hook_mutex);
+          RestartCheckpoint& entry = checkpoint.restarts[static_cast<std::size_t>(k)];
+          entry.status = RestartStatus::kFinished;
+          entry.state = TrainerState();
+          entry.summary = run.summary;
+          entry.weights = x;
+          if (checkpointing) SaveCheckpoint(options.checkpoint_path, checkpoint);
+        }
         RestartOutcome& o = run.outcome;
         o.seed = seed;
         o.stop_reason = run.summary.stop_reason;
@@ -233,6 +468,12 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   report.threads_used = pool.threads_used;
   report.thread_start_failed = pool.start_failed;
   if (failure) std::rethrow_exception(failure);
+  for (const RestartRun& run : runs) {
+    if (run.summary.stop_reason == StopReason::kInterrupted) report.interrupted = true;
+    if (run.summary.stop_reason == StopReason::kNone) ++report.restarts_pending;
+  }
+  if (report.restarts_pending > 0) report.interrupted = true;
+  if (report.interrupted && checkpointing) SaveCheckpoint(options.checkpoint_path, checkpoint);
 
   // Keep the restart with the lowest validation error (training error without validation set).
   const bool by_validation = report.num_validation > 0;
@@ -286,7 +527,8 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   m.time_series = options.time_series;
   ModelTrainingInfo& t = m.training;
   t.algorithm = options.AlgorithmName();
-  t.stop_reason = std::string(ToString(kept.outcome.stop_reason));
+  t.stop_reason = report.interrupted ? std::string(ToString(StopReason::kInterrupted))
+                                     : std::string(ToString(kept.outcome.stop_reason));
   t.message = kept.outcome.message;
   t.epochs = kept.outcome.epochs;
   t.best_epoch = kept.outcome.best_epoch;
@@ -312,7 +554,7 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   }
   m.record.best_validation_perf = kept.summary.best_validation_cost;
   m.data.source = options.data_source.empty() ? table.source() : options.data_source;
-  m.data.fnv1a64 = options.data_hash.empty() ? Fnv1a64Hex(FormatCsv(table)) : options.data_hash;
+  m.data.fnv1a64 = data_hash;
   m.data.num_rows = table.num_rows();
 
   // Metrics in the outputs' own units, per split.
@@ -380,7 +622,10 @@ std::string TrainReportToJson(const TrainReport& report) {
   j["success"] = report.success;
   j["message"] = report.message;
   j["algorithm"] = report.summary.algorithm;
-  j["stop_reason"] = std::string(ToString(report.summary.stop_reason));
+  j["stop_reason"] = report.interrupted ? std::string(ToString(StopReason::kInterrupted))
+                                        : std::string(ToString(report.summary.stop_reason));
+  j["interrupted"] = report.interrupted;
+  j["restarts_pending"] = report.restarts_pending;
   const bool have = !report.restarts.empty();
   const RestartOutcome empty;
   const RestartOutcome& best = have ? report.best() : empty;

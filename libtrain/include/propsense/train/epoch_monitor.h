@@ -8,10 +8,19 @@
 // Stopping tests, in this order, after every epoch (and at epoch 0):
 //   on_epoch returned false -> kUserRequest;  cost <= goal -> kGoal;
 //   gradient_norm <= min_gradient -> kMinGradient;  val_fail >= max_fail -> kMaxFail;
-//   elapsed > max_time_s -> kMaxTime;  epoch >= max_epochs -> kMaxEpochs.
+//   Prechelt rule (GL/PQ/UP, at strip ends) -> kEarlyStopping;
+//   P_k < min_training_progress (at strip ends from epoch k) -> kMinProgress;
+//   elapsed > max_time_s -> kMaxTime;  epoch >= max_epochs -> kMaxEpochs;
+//   hooks.interrupt raised (from epoch 1) -> kInterrupted.
+// With a Prechelt rule the validation cost is measured only at strip ends (epoch % k == 0) and
+// the best-validation weights are chosen among those epochs (Prechelt 1998 sec. 2.1).
+// Checkpoints: when a checkpoint is due (every hooks.checkpoint_every epochs while the run goes
+// on, and at an interrupt) the monitor writes its own state and calls the trainer's state
+// writer, then hooks.on_checkpoint. A trainer resumes through Resume instead of Start.
 // Validation rule (MATLAB, training-reference §2a): val_fail += 1 when the validation cost rises
 // above the best so far, resets to 0 on a new best, and an equal value changes nothing.
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -43,6 +52,13 @@ class EpochMonitor {
   // unchanged x and cost). Returns false when the run must stop.
   bool EndEpoch(const Eigen::Ref<const Vector>& x, double cost, double gradient_norm,
                 const EpochValues& values = {});
+  // Resume at a checkpointed state instead of Start: restores the driver's state and sets *x to
+  // the state's iterate. Throws InputError naming the field when the state does not belong to
+  // this trainer or has the wrong sizes. Returns false when the run must not continue.
+  bool Resume(const TrainerState& state, Vector* x);
+  // The trainer's part of a checkpoint; called when a checkpoint is due, after EndEpoch's
+  // stopping tests (the trainer's loop-carried variables then hold the next epoch's start).
+  void SetStateWriter(std::function<void(TrainerState*)> writer) { state_writer_ = std::move(writer); }
   // Trainer-specific stop (kMuMax, kMinStep, kNonFiniteCost). The first stop wins.
   void Stop(StopReason reason, std::string message = {});
   // For long inner loops (LM's mu loop): true (and stops with kMaxTime) when time is up.
@@ -73,6 +89,9 @@ class EpochMonitor {
  private:
   bool Record(const Eigen::Ref<const Vector>& x, double cost, double gradient_norm,
               const EpochValues& values);
+  // The Prechelt rule at a strip end; true (and the message) when it fires.
+  bool PrecheltStops(double validation_cost, std::string* message) const;
+  void SaveState(TrainerState* state) const;
 
   StoppingCriteria stopping_;
   double min_gradient_;
@@ -91,6 +110,10 @@ class EpochMonitor {
   int num_gradient_evaluations_ = 0;
   bool started_ = false;
   int consecutive_non_finite_ = 0;
+  bool prechelt_ = false;          // a Prechelt rule replaces max_fail
+  int rising_strips_ = 0;          // UP_s counter
+  double last_strip_validation_cost_ = std::numeric_limits<double>::quiet_NaN();
+  std::function<void(TrainerState*)> state_writer_;
 };
 
 }  // namespace propsense::train

@@ -5,11 +5,14 @@
 // in parallel, keeps the restart with the lowest validation error, and reports the spread.
 // Defaults follow MATLAB fitnet(10): tansig hidden layer of 10, purelin output, mapminmax on
 // inputs and outputs with removeconstantrows, dividerand 0.7/0.15/0.15, trainlm, max_fail 6.
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "propsense/train/checkpoint.h"
 #include "propsense/train/dataset.h"
 #include "propsense/train/incremental.h"
 #include "propsense/train/metrics.h"
@@ -56,6 +59,28 @@ struct TrainOptions {
   std::string data_hash;         // FNV-1a 64 hex of the CSV bytes; empty: of FormatCsv(table)
   // Called once per epoch of every restart (serialised by a mutex); false stops that restart.
   std::function<bool(int restart, const EpochRecord&)> on_epoch;
+
+  // Start from given weights (`propsense train --init`): the model's weights and, unless
+  // refit_scalers, its scalers. Its architecture must be the one these options build (inputs
+  // with delays, outputs, hidden sizes, activations, shortcut, scaling method, kept features),
+  // else InputError naming the field. Only with restarts == 1: every restart would start from
+  // the same weights, and a deterministic trainer would train the same network K times.
+  std::optional<Model> initial_model;
+  bool refit_scalers = false;  // fit the scalers on this data instead of using the model's
+  // Checkpoint and resume (checkpoint.h). checkpoint_path empty: no checkpoint file. Every
+  // restart writes the whole file (all restarts) every checkpoint_every epochs (0: only when
+  // interrupted) and when it finishes.
+  std::string checkpoint_path;
+  int checkpoint_every = 0;
+  // Raised (e.g. by a SIGINT handler): every restart stops at its next epoch end with
+  // kInterrupted, restarts not begun are left pending, the checkpoint is written and the
+  // report says interrupted (its model is the best of what was trained).
+  const std::atomic<bool>* interrupt = nullptr;
+  // Continue the run this checkpoint was written by: TrainingFingerprint must match (else
+  // InputError naming the option), finished restarts are taken as they are, running ones
+  // resume bit for bit, pending ones start.
+  std::optional<TrainingCheckpoint> resume;
+  std::string resume_source;  // the checkpoint's file name, for messages
 
   static MinimizerOptions DefaultMinimizer();
   // MATLAB 2002 (NNT 4) defaults through MatlabLegacy2002Options (minimizer.h): for the CG
@@ -104,8 +129,15 @@ struct TrainReport {
   double training_time_s = 0.0;  // wall time of all restarts
   int threads_used = 1;          // the restarts ran on this many threads (the caller included)
   bool thread_start_failed = false;  // fewer threads than asked could be started
+  bool interrupted = false;      // TrainOptions::interrupt stopped the run; resume to finish it
+  int restarts_pending = 0;      // restarts not begun when interrupted
   const RestartOutcome& best() const { return restarts.at(static_cast<std::size_t>(best_restart)); }
 };
+
+// Every option that changes the trained weights, with its value as exact text (doubles as hex
+// floats), and the data's hash; a checkpoint records it and a resume must match it. Not in it:
+// threads, the checkpoint options, hooks. data_hash: TrainOptions::data_hash or the table's.
+Fingerprint TrainingFingerprint(const TrainOptions& options, const std::string& data_hash);
 
 // Throws InputError for invalid options or data (messages name the field or column). Numerical
 // failure is reported in the result (success == false), never thrown.
