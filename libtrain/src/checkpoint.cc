@@ -378,7 +378,7 @@ std::string CheckpointToJson(const TrainingCheckpoint& checkpoint) {
     restarts.push_back(e);
   }
   j["restarts"] = restarts;
-  return j.dump(0) + "\n";
+  return j.dump() + "\n";
 }
 
 TrainingCheckpoint CheckpointFromJson(std::string_view text, const std::string& source) {

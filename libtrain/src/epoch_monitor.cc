@@ -46,6 +46,16 @@ EpochMonitor::EpochMonitor(std::string_view algorithm, const StoppingCriteria& s
   validation_stopping_ = (prechelt_ || max_fail_ > 0) && static_cast<bool>(hooks_.validation_cost);
 }
 
+double EpochMonitor::StripProgress() const {
+  // The training errors of the strip ending at this epoch (the last k records).
+  const std::size_t k = static_cast<std::size_t>(stopping_.strip_length);
+  strip_costs_.resize(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    strip_costs_[i] = summary_.record[summary_.record.size() - k + i].cost;
+  }
+  return TrainingProgress(strip_costs_.data(), stopping_.strip_length);
+}
+
 bool EpochMonitor::PrecheltStops(double validation_cost, std::string* message) const {
   const int k = stopping_.strip_length;
   const double gl = GeneralizationLoss(validation_cost, best_validation_cost_);
@@ -59,8 +69,7 @@ bool EpochMonitor::PrecheltStops(double validation_cost, std::string* message) c
       break;
     case ValidationRule::kProgressQuotient: {
       if (epoch_ < k) return false;  // P_k needs a whole strip
-      const double progress = TrainingProgress(&summary_.record[summary_.record.size() -
-                                                                static_cast<std::size_t>(k)].cost, k);
+      const double progress = StripProgress();
       // PQ_alpha: stop when GL(t) / P_k(t) > alpha, written GL > alpha P_k so that a flat strip
       // (P_k = 0) with any loss stops (Prechelt 1998 sec. 2.1).
       if (gl <= stopping_.rule_alpha * progress) return false;
@@ -186,8 +195,7 @@ bool EpochMonitor::Record(const Eigen::Ref<const Vector>& x, double cost, double
 
   double progress = std::numeric_limits<double>::infinity();
   if (stopping_.min_training_progress > 0.0 && strip_end && epoch_ >= k) {
-    progress = TrainingProgress(&summary_.record[summary_.record.size() -
-                                                 static_cast<std::size_t>(k)].cost, k);
+    progress = StripProgress();
   }
   if (hooks_.on_epoch && !hooks_.on_epoch(summary_.record.back())) {
     Stop(StopReason::kUserRequest);

@@ -157,9 +157,11 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
   add("algorithm", o.AlgorithmName());
   const MinimizerOptions& m = o.minimizer;
   const StoppingCriteria& st = m.stopping;
-  add("stopping", std::to_string(st.max_epochs) + ";" + X(st.goal) + ";" + X(st.max_time_s) + ";" +
-                      (st.min_gradient ? X(*st.min_gradient) : "default") + ";" +
-                      (st.max_fail ? std::to_string(*st.max_fail) : "default"));
+  add("epochs", std::to_string(st.max_epochs));
+  add("goal", X(st.goal));
+  add("time", X(st.max_time_s));
+  add("min_grad", st.min_gradient ? X(*st.min_gradient) : "default");
+  add("max_fail", st.max_fail ? std::to_string(*st.max_fail) : "default");
   add("validation_rule", std::string(ToString(st.validation_rule)) + ";" + X(st.rule_alpha) + ";" +
                              std::to_string(st.rule_strips) + ";" + std::to_string(st.strip_length) +
                              ";" + X(st.min_training_progress));

@@ -24,6 +24,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "propsense/train/objective.h"
 #include "propsense/train/training.h"
@@ -92,6 +93,7 @@ class EpochMonitor {
   // The Prechelt rule at a strip end; true (and the message) when it fires.
   bool PrecheltStops(double validation_cost, std::string* message) const;
   void SaveState(TrainerState* state) const;
+  double StripProgress() const;  // P_k(t) of the strip ending at this epoch
 
   StoppingCriteria stopping_;
   double min_gradient_;
@@ -114,6 +116,7 @@ class EpochMonitor {
   int rising_strips_ = 0;          // UP_s counter
   double last_strip_validation_cost_ = std::numeric_limits<double>::quiet_NaN();
   std::function<void(TrainerState*)> state_writer_;
+  mutable std::vector<double> strip_costs_;  // scratch for StripProgress
 };
 
 }  // namespace propsense::train
