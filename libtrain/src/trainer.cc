@@ -46,15 +46,15 @@ std::vector<std::string> Pick(const std::vector<std::string>& names,
 
 std::string X(double v) { return FormatExactDouble(v); }
 
-// The --init model against the architecture these options build.
-void CheckInitialModel(const Model& model, const TrainOptions& options, const Dataset& ds,
-                       const NetworkSpec& spec, const Scaler& in_scaler, const Scaler& out_scaler) {
-  const std::string source = "--init model";
-  auto mismatch = [&](const std::string& field, const std::string& model_value,
-                      const std::string& run_value) {
-    throw InputError(source + ": " + field + " differs: the model has " + model_value +
-                     ", this run has " + run_value);
-  };
+[[noreturn]] void InitMismatch(const std::string& field, const std::string& model_value,
+                               const std::string& run_value) {
+  throw InputError("--init model: " + field + " differs: the model has " + model_value +
+                   ", this run has " + run_value);
+}
+
+// The --init model's inputs (with delays) and outputs against this run's.
+void CheckInitialModelColumns(const Model& model, const Dataset& ds) {
+  const auto mismatch = InitMismatch;
   auto join = [](const std::vector<std::string>& names) {
     std::string out;
     for (const auto& n : names) {
@@ -68,6 +68,12 @@ void CheckInitialModel(const Model& model, const TrainOptions& options, const Da
   for (const auto& in : ds.inputs) run_inputs.push_back(in.ToString());
   if (model_inputs != run_inputs) mismatch("inputs", join(model_inputs), join(run_inputs));
   if (model.outputs != ds.outputs) mismatch("outputs", join(model.outputs), join(ds.outputs));
+}
+
+// The --init model against the architecture these options build.
+void CheckInitialModel(const Model& model, const TrainOptions& options, const NetworkSpec& spec,
+                       const Scaler& in_scaler, const Scaler& out_scaler) {
+  const auto mismatch = InitMismatch;
   auto sizes = [](const std::vector<int>& h) {
     std::string out;
     for (const int v : h) {
@@ -295,6 +301,7 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   // Scalers from the training samples only (MATLAB processes with the training settings).
   const Matrix train_x_raw = Dataset::Columns(ds.features, ds.train);
   const Matrix train_y_raw = Dataset::Columns(ds.targets, ds.train);
+  if (options.initial_model) CheckInitialModelColumns(*options.initial_model, ds);
   const bool model_scalers = options.initial_model && !options.refit_scalers;
   const Scaler in_scaler =
       model_scalers ? Scaler::FromParameters(options.initial_model->input_scaler)
@@ -332,7 +339,7 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
   spec.shortcut = options.shortcut;
   if (!spec.IsValid(&error)) throw InputError("network: " + error);
   if (options.initial_model) {
-    CheckInitialModel(*options.initial_model, options, ds, spec, in_scaler, out_scaler);
+    CheckInitialModel(*options.initial_model, options, spec, in_scaler, out_scaler);
   }
 
   // Checkpoint and resume: one file for all restarts, updated under the mutex.

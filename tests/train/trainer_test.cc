@@ -260,3 +260,89 @@ TEST(TrainOptions, RestartsAndThreadsHaveUpperLimits) {
 
 }  // namespace
 }  // namespace propsense::train
+
+namespace propsense::train {
+namespace {
+
+TrainReport TrainedForInit() {
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.hidden_sizes = {6};
+  o.minimizer.stopping.max_epochs = 30;
+  return TrainNetwork(SinPlusSquare(120, 2), o);
+}
+
+TEST(TrainNetworkInit, ZeroEpochsFromAModelReturnItsWeightsAndScalers) {
+  const TrainReport a = TrainedForInit();
+  ASSERT_TRUE(a.success);
+  TrainOptions o = Options(Algorithm::kLevenbergMarquardt);
+  o.hidden_sizes = {6};
+  o.initial_model = a.model;
+  o.minimizer.stopping.max_epochs = 0;
+  // Other data: the model's scalers are used unless refit_scalers.
+  const TrainReport b = TrainNetwork(SinPlusSquare(80, 9), o);
+  ASSERT_TRUE(b.success) << b.message;
+  EXPECT_EQ(b.summary.epochs, 0);
+  EXPECT_EQ(b.model.weights, a.model.weights);
+  EXPECT_EQ(b.model.input_scaler.x_min, a.model.input_scaler.x_min);
+  EXPECT_EQ(b.model.output_scaler.x_max, a.model.output_scaler.x_max);
+  // Refitting the scalers on the other data changes them, the weights still start as given.
+  o.refit_scalers = true;
+  const TrainReport c = TrainNetwork(SinPlusSquare(80, 9), o);
+  ASSERT_TRUE(c.success);
+  EXPECT_EQ(c.model.weights, a.model.weights);
+  EXPECT_NE(c.model.input_scaler.x_min, a.model.input_scaler.x_min);
+  // Training on from the model lowers the training error it had on its own data.
+  o.refit_scalers = false;
+  o.minimizer.stopping.max_epochs = 20;
+  o.minimizer.stopping.max_fail = 0;
+  const TrainReport d = TrainNetwork(SinPlusSquare(120, 2), o);
+  ASSERT_TRUE(d.success);
+  EXPECT_DOUBLE_EQ(d.summary.record.front().cost, a.restarts[0].train_perf);
+  EXPECT_LT(d.best().train_perf, a.best().train_perf);
+}
+
+std::string InitError(const TrainOptions& o) {
+  try {
+    TrainNetwork(SinPlusSquare(120, 2), o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(TrainNetworkInit, AnArchitectureMismatchNamesTheField) {
+  const TrainReport a = TrainedForInit();
+  ASSERT_TRUE(a.success);
+  TrainOptions o = Options(Algorithm::kScaledConjugateGradient);
+  o.hidden_sizes = {6};
+  o.initial_model = a.model;
+  TrainOptions bad = o;
+  bad.hidden_sizes = {5};
+  EXPECT_NE(InitError(bad).find("hidden sizes differs: the model has 6, this run has 5"),
+            std::string::npos) << InitError(bad);
+  bad = o;
+  bad.hidden_activation = Activation::kLogistic;
+  EXPECT_NE(InitError(bad).find("hidden activation of layer 1"), std::string::npos) << InitError(bad);
+  bad = o;
+  bad.output_activation = Activation::kTanh;
+  EXPECT_NE(InitError(bad).find("output activation"), std::string::npos);
+  bad = o;
+  bad.inputs = ParseInputList("x2_m,x1_m");
+  EXPECT_NE(InitError(bad).find("inputs differs"), std::string::npos) << InitError(bad);
+  bad = o;
+  bad.inputs = ParseInputList("x1_m@0,1,x2_m");
+  EXPECT_NE(InitError(bad).find("inputs differs"), std::string::npos) << InitError(bad);
+  bad = o;
+  bad.input_scaling.method = ScalingMethod::kMapStd;
+  EXPECT_NE(InitError(bad).find("input scaling"), std::string::npos) << InitError(bad);
+  bad = o;
+  bad.hidden_sizes = {6, 2};
+  EXPECT_NE(InitError(bad).find("hidden sizes"), std::string::npos);
+  // Restarts would all start from the same weights: refused.
+  bad = o;
+  bad.restarts = 3;
+  EXPECT_NE(InitError(bad).find("restarts must be 1 with an initial model"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace propsense::train
