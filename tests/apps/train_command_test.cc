@@ -87,3 +87,133 @@ TEST_F(TrainCommand, DivergedRunExitsWithOneAndWritesNoModel) {
 }
 
 }  // namespace
+
+namespace {
+
+using propsense_cli_test::Result;
+class TrainResume : public propsense_cli_test::CliFixture {};
+
+std::string Weights(const std::string& model_text) {
+  return nlohmann::json::parse(model_text)["weights"].dump();
+}
+
+TEST_F(TrainResume, InitWithZeroEpochsKeepsTheWeightsAndAMismatchIsExitTwo) {
+  ASSERT_EQ(Run(TrainArgs() + " --algorithm scg --epochs 20 --out " + Path("a.json")).exit_code, 0);
+  Result r = Run(TrainArgs() + " --algorithm lm --epochs 0 --init " + Path("a.json") + " --out " +
+                 Path("b.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Weights(Slurp(Path("b.json"))), Weights(Slurp(Path("a.json"))));
+  r = Run(TrainArgs("a_m,b_m", "y_n", "5") + " --init " + Path("a.json") + " --out " + Path("c.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("hidden sizes differs: the model has 8, this run has 5"), std::string::npos) << r.err;
+  r = Run(TrainArgs() + " --restarts 2 --init " + Path("a.json") + " --out " + Path("c.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("restarts must be 1"), std::string::npos) << r.err;
+  r = Run(TrainArgs() + " --refit-scalers --out " + Path("c.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(Path("c.json")));
+}
+
+TEST_F(TrainResume, ACheckpointedRunResumedEqualsTheUninterruptedRun) {
+  const std::string common = TrainArgs() + " --algorithm bfgs --epochs 40 --max-fail 0";
+  ASSERT_EQ(Run(common + " --out " + Path("full.json")).exit_code, 0);
+  // A run cut short: --checkpoint-every leaves the state of epoch 10 behind. The file of a run
+  // that finished says so, and resuming it only rewrites the model.
+  ASSERT_EQ(Run(common + " --checkpoint " + Path("ck.json") + " --checkpoint-every 10 --out " +
+                Path("again.json")).exit_code, 0);
+  Result r = Run(common + " --resume " + Path("ck.json") + " --out " + Path("resumed.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Weights(Slurp(Path("resumed.json"))), Weights(Slurp(Path("full.json"))));
+  // Other options than the checkpoint's: exit 2 naming the option.
+  r = Run(TrainArgs() + " --algorithm bfgs --epochs 41 --max-fail 0 --resume " + Path("ck.json") +
+          " --out " + Path("other.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("epochs = 40"), std::string::npos) << r.err;
+  // A damaged checkpoint is bad input naming the field.
+  Write("bad.json", "{\"format\":\"propsense-training-checkpoint\",\"format_version\":1,"
+                    "\"fingerprint\":[],\"restarts\":[{\"status\":\"running\",\"state\":{}}]}");
+  r = Run(common + " --resume " + Path("bad.json") + " --out " + Path("other.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("restarts[0].state.algorithm"), std::string::npos) << r.err;
+  r = Run(common + " --checkpoint-every 5 --out " + Path("other.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("needs --checkpoint"), std::string::npos) << r.err;
+}
+
+TEST_F(TrainResume, SigintStopsCleanlyWithAnInterruptedModelAndALoadableCheckpoint) {
+  // A larger problem than the fixture's, so that training is surely under way at the signal.
+  std::ostringstream csv;
+  csv << "a_m,b_m,c_m,y_n\n";
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    const double a = u(rng), b = u(rng), c = u(rng);
+    csv << a << "," << b << "," << c << "," << std::sin(3 * a) * b + c * c << "\n";
+  }
+  Write("big.csv", csv.str());
+  const std::string ck = Path("ck.json");
+  const std::string command = std::string("exec ") + PROPSENSE_CLI + " train --data " + Path("big.csv") +
+                              " --inputs a_m,b_m,c_m --outputs y_n --hidden 30 --algorithm scg"
+                              " --epochs 300 --max-fail 0 --quiet --json --checkpoint " + ck +
+                              " --checkpoint-every 1 --out " + Path("m.json") + " >" +
+                              Path("out.txt") + " 2>" + Path("err.txt");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // The first checkpoint shows training has begun (and the handler is installed).
+  for (int i = 0; i < 400 && !fs::exists(ck); ++i) ::usleep(10000);
+  ASSERT_TRUE(fs::exists(ck)) << Slurp(Path("err.txt"));
+  ::kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 1) << Slurp(Path("err.txt"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("out.txt")));
+  EXPECT_EQ(j["stop_reason"], "interrupted");
+  EXPECT_EQ(j["interrupted"], true);
+  EXPECT_NE(Slurp(Path("err.txt")).find("--resume"), std::string::npos);
+  const nlohmann::json model = nlohmann::json::parse(Slurp(Path("m.json")));
+  EXPECT_EQ(model["training"]["stop_reason"], "interrupted");
+  const nlohmann::json checkpoint = nlohmann::json::parse(Slurp(ck));
+  EXPECT_EQ(checkpoint["restarts"][0]["status"], "running");
+  EXPECT_EQ(checkpoint["restarts"][0]["state"]["epoch"].get<int>() + 1,
+            static_cast<int>(checkpoint["restarts"][0]["state"]["record"].size()));
+  // No temporary file left behind.
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  // Resumed, the run ends with the weights of the uninterrupted run.
+  const std::string args = "train --data " + Path("big.csv") +
+                           " --inputs a_m,b_m,c_m --outputs y_n --hidden 30 --algorithm scg"
+                           " --epochs 300 --max-fail 0 --quiet";
+  const Result resumed = Run(args + " --resume " + ck + " --checkpoint " + ck + " --out " + Path("r.json"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  ASSERT_EQ(Run(args + " --out " + Path("full.json")).exit_code, 0);
+  EXPECT_EQ(Weights(Slurp(Path("r.json"))), Weights(Slurp(Path("full.json"))));
+  EXPECT_EQ(nlohmann::json::parse(Slurp(ck))["restarts"][0]["status"], "finished");
+}
+
+TEST_F(TrainResume, PrecheltStopRulesFromTheCommandLine) {
+  Result r = Run(TrainArgs() + " --algorithm rprop --division column:split --stop gl:1 --strip 5"
+                               " --epochs 3000 --json --out " + Path("m.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["stop_reason"], "early_stopping") << r.out;
+  EXPECT_EQ(j["epochs"].get<int>() % 5, 0);
+  EXPECT_EQ(j["best_epoch"].get<int>() % 5, 0);
+  r = Run(TrainArgs() + " --algorithm rprop --stop up:2 --strip 3 --min-progress 0.1 --json --out " +
+          Path("m.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["epochs"].get<int>() % 3, 0) << r.out;
+  for (const char* bad : {"gl", "gl:0", "gl:-1", "up:1.5", "pq:x", "foo:2"}) {
+    r = Run(TrainArgs() + " --stop " + bad + " --out " + Path("x.json"));
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--stop"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
