@@ -36,7 +36,6 @@
 #include "propsense/train/metrics.h"
 #include "propsense/train/minimizer.h"
 #include "propsense/train/network.h"
-#include "propsense/train/network_objective.h"
 #include "propsense/train/trainer.h"
 
 namespace {
@@ -127,63 +126,6 @@ struct Stats {
   }
 };
 
-// Prechelt's RPROP protocol with GL5 / P5 stopping.
-RunResult RunRpropProben1(const Problem& p, const pt::NetworkSpec& spec, bool linear, unsigned seed) {
-  pt::NetworkObjective train(spec, p.x[0], p.y[0]);
-  pt::NetworkObjective validation(spec, p.x[1], p.y[1]);
-  pt::NetworkObjective test(spec, p.x[2], p.y[2]);
-  pt::InitializationOptions init;
-  init.method = pt::Initialization::kUniform;
-  init.uniform_range = linear ? 0.01 : 0.5;
-  init.seed = seed;
-  Vector x;
-  pt::InitializeParameters(spec, init, &x);
-  pt::MinimizerOptions options;
-  options.algorithm = pt::Algorithm::kRprop;
-  options.rprop = linear ? pt::RpropOptions::Proben1Linear() : pt::RpropOptions::Proben1Mlp();
-  options.rprop.seed = seed;
-  options.stopping.max_epochs = 3000;
-  options.stopping.min_gradient = 0.0;
-  options.stopping.max_fail = std::numeric_limits<int>::max();  // validation is Prechelt's below
-  pt::TrainingHooks hooks;
-  auto sep = [](pt::NetworkObjective* f, const Eigen::Ref<const Vector>& w) {
-    double cost = 0.0;
-    f->Evaluate(w, &cost, nullptr);
-    return 100.0 * cost;  // cost = SSE / (N P): Prechelt's E with o_max - o_min = 1
-  };
-  hooks.validation_cost = [&](const Eigen::Ref<const Vector>& w) { return sep(&validation, w); };
-  hooks.test_cost = [&](const Eigen::Ref<const Vector>& w) { return sep(&test, w); };
-  RunResult result;
-  result.validation_sep = std::numeric_limits<double>::infinity();
-  std::vector<double> strip;
-  hooks.on_epoch = [&](const pt::EpochRecord& r) {
-    strip.push_back(100.0 * r.cost);
-    if (strip.size() > 5) strip.erase(strip.begin());
-    result.epochs = r.epoch;
-    if (r.epoch % 5 != 0) return true;
-    if (r.validation_cost < result.validation_sep) {
-      result.validation_sep = r.validation_cost;
-      result.test_sep = r.test_cost;
-      result.best_epoch = r.epoch;
-    }
-    if (r.epoch == 0) return true;
-    // GL(t) = 100 (E_va(t) / E_opt(t) - 1) (Prechelt 1994, sec. 3.3).
-    const double gl = 100.0 * (r.validation_cost / result.validation_sep - 1.0);
-    double sum = 0.0, lo = std::numeric_limits<double>::infinity();
-    for (double e : strip) {
-      sum += e;
-      lo = std::min(lo, e);
-    }
-    // P_k(t) = 1000 (sum over the strip of E_tr / (k min E_tr) - 1) (ibid.).
-    const double progress = 1000.0 * (sum / (static_cast<double>(strip.size()) * lo) - 1.0);
-    return !(gl > 5.0 || progress < 0.1);
-  };
-  const auto start = std::chrono::steady_clock::now();
-  pt::Minimize(train, options, &x, hooks);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
-}
-
 pt::Table ToTable(const Problem& p) {
   const Eigen::Index n_in = p.x[0].rows(), n_out = p.y[0].rows();
   const Eigen::Index n = p.x[0].cols() + p.x[1].cols() + p.x[2].cols();
@@ -205,6 +147,60 @@ pt::Table ToTable(const Problem& p) {
   return t;
 }
 
+double TestSep(const pt::TrainReport& report) {
+  for (const auto& m : report.metrics) {
+    if (m.split != pt::Split::kTest) continue;
+    double mse = 0.0;
+    for (const auto& o_metrics : m.outputs) mse += o_metrics.mse;
+    return 100.0 * mse / static_cast<double>(m.outputs.size());  // outputs in [0, 1]
+  }
+  return std::nan("");
+}
+
+// Prechelt's RPROP protocol with GL5 / P5 stopping, through the library call the CLI makes
+// (TrainNetwork): the same as
+//   propsense train --division column:split --scaling none --algorithm rprop --stop gl:5
+//       --strip 5 --min-progress 0.1 --epochs 3000 --min-grad 0 ...
+// plus the options the CLI does not expose (Proben1 RPROP steps, uniform initial weights,
+// constant inputs kept).
+RunResult RunRpropProben1(const Problem& p, const pt::Table& table, const std::vector<int>& hidden,
+                          bool sigmoid_output, unsigned seed) {
+  const bool linear = hidden.empty();
+  pt::TrainOptions o;
+  for (Eigen::Index f = 0; f < p.x[0].rows(); ++f) o.inputs.push_back({"in" + std::to_string(f), {0}});
+  for (Eigen::Index f = 0; f < p.y[0].rows(); ++f) o.outputs.push_back("out" + std::to_string(f));
+  o.hidden_sizes = hidden;
+  o.hidden_activation = pt::Activation::kElliott;
+  o.output_activation = sigmoid_output ? pt::Activation::kLogistic : pt::Activation::kLinear;
+  o.division = pt::ParseDivision("column:split");
+  for (pt::ScalerOptions* scaling : {&o.input_scaling, &o.output_scaling}) {
+    scaling->method = pt::ScalingMethod::kNone;  // Proben1's own [0, 1] encoding
+    scaling->remove_constant_rows = false;
+  }
+  o.initialization = pt::Initialization::kUniform;
+  o.initialization_range = linear ? 0.01 : 0.5;
+  o.minimizer.algorithm = pt::Algorithm::kRprop;
+  o.minimizer.rprop = linear ? pt::RpropOptions::Proben1Linear() : pt::RpropOptions::Proben1Mlp();
+  pt::StoppingCriteria& stop = o.minimizer.stopping;
+  stop.max_epochs = 3000;
+  stop.min_gradient = 0.0;
+  stop.validation_rule = pt::ValidationRule::kGeneralizationLoss;  // GL_5
+  stop.rule_alpha = 5.0;
+  stop.strip_length = 5;
+  stop.min_training_progress = 0.1;  // P_5 < 0.1
+  o.seed = seed;  // initial weights, the random Delta0 (restart 0 uses the seed itself)
+  o.threads = 1;
+  o.data_hash = std::string(16, '0');  // the bench does not hash the file
+  const auto start = std::chrono::steady_clock::now();
+  const pt::TrainReport report = pt::TrainNetwork(table, o);
+  RunResult r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.epochs = report.summary.epochs;
+  r.best_epoch = report.summary.best_epoch;
+  r.test_sep = TestSep(report);  // at the best-validation strip end
+  return r;
+}
+
 // MATLAB-default training (mapminmax, max_fail 6) through the library facade.
 RunResult RunMatlab(const Problem& p, const pt::Table& table, pt::Algorithm algorithm,
                     const std::vector<int>& hidden, unsigned seed) {
@@ -223,13 +219,7 @@ RunResult RunMatlab(const Problem& p, const pt::Table& table, pt::Algorithm algo
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.epochs = report.summary.epochs;
   r.best_epoch = report.summary.best_epoch;
-  r.test_sep = std::nan("");
-  for (const auto& m : report.metrics) {
-    if (m.split != pt::Split::kTest) continue;
-    double mse = 0.0;
-    for (const auto& o_metrics : m.outputs) mse += o_metrics.mse;
-    r.test_sep = 100.0 * mse / static_cast<double>(m.outputs.size());  // outputs in [0, 1]
-  }
+  r.test_sep = TestSep(report);
   return r;
 }
 
@@ -269,7 +259,6 @@ int main(int argc, char** argv) {
     if (!only.empty() && std::find(only.begin(), only.end(), pub.name) == only.end()) continue;
     const Problem p = ReadProben1(folder + "/" + pub.name + ".dt", pub.name);
     const pt::Table table = ToTable(p);
-    const int n_in = static_cast<int>(p.x[0].rows()), n_out = static_cast<int>(p.y[0].rows());
     std::vector<int> hidden = {pub.hidden1};
     if (pub.hidden2 > 0) hidden.push_back(pub.hidden2);
     const std::string arch = std::to_string(pub.hidden1) + "+" + std::to_string(pub.hidden2) +
@@ -278,19 +267,15 @@ int main(int argc, char** argv) {
     std::snprintf(linear_pub, sizeof linear_pub, "%.2f +- %.2f", pub.linear_mean, pub.linear_sd);
     std::snprintf(mlp_pub, sizeof mlp_pub, "%.2f +- %.2f", pub.no_shortcut_mean, pub.no_shortcut_sd);
 
-    pt::NetworkSpec linear;
-    linear.num_inputs = n_in;
-    linear.num_outputs = n_out;
     Stats s_linear;
-    for (int r = 1; r <= runs; ++r) s_linear.Add(RunRpropProben1(p, linear, true, static_cast<unsigned>(r)));
+    for (int r = 1; r <= runs; ++r) {
+      s_linear.Add(RunRpropProben1(p, table, {}, false, static_cast<unsigned>(r)));
+    }
     PrintRow(pub.name, "rprop-GL5", "linear", s_linear, linear_pub);
-
-    pt::NetworkSpec mlp = linear;
-    mlp.hidden_sizes = hidden;
-    mlp.hidden_activations.assign(hidden.size(), pt::Activation::kElliott);
-    mlp.output_activation = pub.sigmoid_output ? pt::Activation::kLogistic : pt::Activation::kLinear;
     Stats s_mlp;
-    for (int r = 1; r <= runs; ++r) s_mlp.Add(RunRpropProben1(p, mlp, false, static_cast<unsigned>(r)));
+    for (int r = 1; r <= runs; ++r) {
+      s_mlp.Add(RunRpropProben1(p, table, hidden, pub.sigmoid_output, static_cast<unsigned>(r)));
+    }
     PrintRow(pub.name, "rprop-GL5", arch, s_mlp, mlp_pub);
 
     const std::string hidden_arch = std::to_string(pub.hidden1) + "+" + std::to_string(pub.hidden2) + " l";
