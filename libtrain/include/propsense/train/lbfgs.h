@@ -21,6 +21,9 @@ inline constexpr double kLbfgsMinGradient = 1e-6;
 // calls NLopt's force_stop. When NLopt itself ends (its own tolerances or round-off), the run
 // stops with kMinStep and the message names NLopt's result. NLopt exceptions are caught here;
 // an exception thrown by f or a hook is carried through NLopt and rethrown to the caller.
+// Resume (hooks.resume): NLopt's correction pairs cannot be read or set, so a resumed run
+// restarts NLopt (memory and first step) from the checkpointed iterate; the epoch driver's
+// state continues exactly, the trajectory after the checkpoint is not the uninterrupted one.
 TrainingSummary MinimizeLbfgs(DifferentiableFunction& f, const LbfgsOptions& options,
                               const StoppingCriteria& stopping, Vector* x,
                               const TrainingHooks& hooks = {});
