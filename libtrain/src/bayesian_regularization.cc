@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "internal/damped_solve.h"
 #include "internal/evaluate.h"
@@ -69,10 +70,10 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
   if (hooks.resume != nullptr) {
     const TrainerState& state = *hooks.resume;
     running = monitor.Resume(state, x);
-    mu = state.Scalar("mu");
+    mu = state.Scalar("mu", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());  // > 0, else the mu loop would not end
     sse = state.Scalar("sse");
     ssw = state.Scalar("ssw");
-    gamma = state.Scalar("gamma");
+    gamma = state.Scalar("gamma", 0.0, num_parameters);
     alpha = state.Scalar("alpha");
     beta = state.Scalar("beta");
     objective = state.Scalar("objective");

@@ -58,7 +58,8 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
       restart_gradient_change = state.VectorOf("restart_gradient_change", n);
       have_restart_pair = state.Scalar("have_restart_pair") != 0.0;
       restart_pair_pending = state.Scalar("restart_pair_pending") != 0.0;
-      epochs_since_restart = static_cast<int>(state.Scalar("epochs_since_restart"));
+      epochs_since_restart =
+          static_cast<int>(state.Scalar("epochs_since_restart", 0.0, static_cast<double>(n)));
     }
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient);

@@ -301,8 +301,8 @@ bool EpochMonitor::Resume(const TrainerState& state, Vector* x) {
                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                     std::chrono::duration<double>(state.elapsed_s));
   *x = state.x;
-  // The checkpoint was taken at an epoch where the run went on (or was interrupted, which a
-  // resume undoes): only the epoch limit can have changed nothing, so nothing stops here.
+  // Checkpoints are taken only at epochs where the run went on (or was interrupted, which the
+  // resume undoes), and the options are the checkpoint's: no stopping test can fire here.
   return true;
 }
 

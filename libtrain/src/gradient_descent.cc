@@ -1,6 +1,7 @@
 #include "propsense/train/gradient_descent.h"
 
 #include <cmath>
+#include <limits>
 
 #include "internal/evaluate.h"
 #include "internal/option_check.h"
@@ -64,7 +65,7 @@ TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
     cost = state.Scalar("cost");
     gradient = state.VectorOf("gradient", x->size());
     step = state.VectorOf("step", x->size());  // momentum's previous change
-    lr = state.Scalar("learning_rate");        // traingda/traingdx adapt it
+    lr = state.Scalar("learning_rate", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());        // traingda/traingdx adapt it
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "internal/damped_solve.h"
 #include "internal/evaluate.h"
@@ -55,7 +56,7 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
     const TrainerState& state = *hooks.resume;
     running = monitor.Resume(state, x);
     cost = state.Scalar("cost");
-    mu = state.Scalar("mu");
+    mu = state.Scalar("mu", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());  // > 0, else the mu loop would not end
     jt_r = state.VectorOf("jt_r", n);
     jt_j = state.MatrixOf("jt_j", n, n);  // stored, not recomputed: the resume is bit-exact
   } else if (!internal::EvaluateCost(f, *x, monitor, &cost) || !normal_equations(*x)) {

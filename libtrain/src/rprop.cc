@@ -7,6 +7,7 @@
 #include "internal/evaluate.h"
 #include "internal/option_check.h"
 #include "propsense/train/epoch_monitor.h"
+#include "propsense/train/error.h"
 
 namespace propsense::train {
 
@@ -85,6 +86,10 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
     gradient = state.VectorOf("gradient", n);
     previous_gradient = state.VectorOf("previous_gradient", n);
     delta = state.VectorOf("delta", n);  // the update values, random start included
+    if (!(delta.minCoeff() >= options.delta_min && delta.maxCoeff() <= options.delta_max)) {
+      throw InputError("checkpoint: trainer state 'delta' has update values outside [delta_min, "
+                       "delta_max]");
+    }
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
   }

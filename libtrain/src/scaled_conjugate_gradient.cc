@@ -1,6 +1,7 @@
 #include "propsense/train/scaled_conjugate_gradient.h"
 
 #include <cmath>
+#include <limits>
 
 #include "internal/evaluate.h"
 #include "internal/option_check.h"
@@ -51,9 +52,9 @@ TrainingSummary MinimizeScaledConjugateGradient(DifferentiableFunction& f,
     gradient = state.VectorOf("gradient", n);
     r = state.VectorOf("r", n);
     p = state.VectorOf("p", n);
-    p_squared = state.Scalar("p_squared");
-    lambda = state.Scalar("lambda");
-    lambda_bar = state.Scalar("lambda_bar");
+    p_squared = state.Scalar("p_squared", 0.0, std::numeric_limits<double>::max());
+    lambda = state.Scalar("lambda", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());  // Moller's lambda stays > 0
+    lambda_bar = state.Scalar("lambda_bar", 0.0, std::numeric_limits<double>::max());
     success = state.Scalar("success") != 0.0;
     delta = state.Scalar("delta");
   } else {

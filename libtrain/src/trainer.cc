@@ -513,8 +513,11 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
     report.success = false;
     const RestartRun& first = runs.front();
     report.summary = first.summary;
-    report.message = "training failed in every restart (" +
-                     std::string(ToString(first.outcome.stop_reason)) + "): " + first.outcome.message;
+    report.message = report.interrupted && report.restarts_pending == options.restarts
+                         ? std::string("interrupted before any restart trained an epoch")
+                         : "training failed in every restart (" +
+                               std::string(ToString(first.outcome.stop_reason)) +
+                               "): " + first.outcome.message;
     return report;
   }
   const RestartRun& kept = runs[static_cast<std::size_t>(best)];

@@ -67,6 +67,17 @@ double TrainerState::Scalar(const std::string& name) const {
   return it->second;
 }
 
+double TrainerState::Scalar(const std::string& name, double lower, double upper) const {
+  const double v = Scalar(name);
+  if (!(v >= lower && v <= upper)) {
+    std::ostringstream what;
+    what.precision(17);
+    what << "is " << v << ", outside [" << lower << ", " << upper << "]";
+    StateError(name, what.str());
+  }
+  return v;
+}
+
 const Vector& TrainerState::VectorOf(const std::string& name, Eigen::Index size) const {
   const auto it = vectors.find(name);
   if (it == vectors.end()) StateError(name, "is missing");

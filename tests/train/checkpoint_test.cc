@@ -373,6 +373,28 @@ TEST(CheckpointFile, HostileContentIsRefusedNamingTheField) {
   }
 }
 
+TEST(CheckpointFile, AlgorithmValuesOutOfRangeAreRefusedByName) {
+  // An LM mu <= 0 would never pass mu_max in the mu loop: refused before training.
+  const Table table = Data(60);
+  const TrainOptions o = Options("lm");
+  const std::string path = TempPath("hostile_lm");
+  ASSERT_TRUE(TrainInterrupted(table, o, path, 4, std::nullopt).interrupted);
+  const std::string good = ReadFileToString(path);
+  std::remove(path.c_str());
+  const std::size_t at = good.find("\"mu\":\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = good.find('"', at + 6);
+  const std::string bad = good.substr(0, at) + "\"mu\":\"-0x1p+0" + good.substr(end);
+  TrainOptions resumed = o;
+  resumed.resume = CheckpointFromJson(bad, "ck.json");
+  try {
+    TrainNetwork(table, resumed);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'mu' is -1, outside"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CheckpointFile, TextRoundTripIsExact) {
   TrainingCheckpoint c;
   c.fingerprint = {{"a", "1"}, {"b", "x;y"}};

@@ -121,6 +121,8 @@ struct TrainerState {
   // Accessors for a resume: throw InputError "checkpoint: trainer state '<name>' ..." when the
   // value is missing or has the wrong size.
   double Scalar(const std::string& name) const;
+  // The same, and inside [lower, upper] (a hostile file must not, e.g., give LM a mu <= 0).
+  double Scalar(const std::string& name, double lower, double upper) const;
   const Vector& VectorOf(const std::string& name, Eigen::Index size) const;
   const Matrix& MatrixOf(const std::string& name, Eigen::Index rows, Eigen::Index cols) const;
   const std::vector<std::int64_t>& IntegersOf(const std::string& name, std::size_t size) const;
