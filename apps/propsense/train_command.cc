@@ -6,14 +6,19 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <type_traits>
 
 #include <signal.h>
+
+#include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "propsense/train/atomic_file.h"
 #include "propsense/train/checkpoint.h"
 #include "propsense/train/csv.h"
 #include "propsense/train/error.h"
+#include "propsense/train/json_text.h"
 #include "propsense/train/metrics.h"
 #include "propsense/train/progress.h"
 #include "propsense/train/trainer.h"
@@ -135,14 +140,139 @@ void PrintText(const train::TrainReport& r, const std::string& out) {
   std::cout << "model written to " << out << "\n";
 }
 
+// The options a checkpoint records for `--resume FILE` alone (not --json, --quiet, --resume).
+nlohmann::json StoredArgs(const TrainArgs& a) {
+  auto opt = [](const auto& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"--data", a.data},
+          {"--inputs", a.inputs},
+          {"--outputs", a.outputs},
+          {"--hidden", a.hidden},
+          {"--algorithm", a.algorithm},
+          {"--division", a.division},
+          {"--out", a.out},
+          {"--record", a.record},
+          {"--scaling", a.scaling},
+          {"--hidden-activation", a.hidden_activation},
+          {"--output-activation", a.output_activation},
+          {"--seed", a.seed},
+          {"--restarts", a.restarts},
+          {"--threads", a.threads},
+          {"--epochs", opt(a.epochs)},
+          {"--max-fail", opt(a.max_fail)},
+          {"--goal", opt(a.goal)},
+          {"--min-grad", opt(a.min_grad)},
+          {"--time", opt(a.time_s)},
+          {"--learning-rate", opt(a.learning_rate)},
+          {"--momentum", opt(a.momentum)},
+          {"--regularization", a.regularization},
+          {"--matlab-legacy-2002", a.legacy_2002},
+          {"--init", a.init},
+          {"--refit-scalers", a.refit_scalers},
+          {"--stop", a.stop},
+          {"--strip", a.strip},
+          {"--min-progress", a.min_progress},
+          {"--checkpoint", a.checkpoint},
+          {"--checkpoint-every", a.checkpoint_every}};
+}
+
+bool StoredValueMissing(const TrainArgs& a, const std::string& option) {
+  const std::string& v = option == "--data"     ? a.data
+                         : option == "--inputs" ? a.inputs
+                         : option == "--outputs" ? a.outputs
+                                                 : a.out;
+  return v.empty();
+}
+
+// Fills every option this command line does not give from the checkpoint's stored arguments.
+// The fingerprint check in TrainNetwork still decides whether the options are the run's.
+void MergeStoredArgs(const CLI::App& cmd, const std::string& stored_text, const std::string& source,
+                     TrainArgs* a) {
+  nlohmann::json stored;
+  try {
+    stored = nlohmann::json::parse(stored_text);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(source + ": checkpoint field 'command' is not the JSON of train's options");
+  }
+  if (!stored.is_object()) {
+    throw InputError(source + ": checkpoint field 'command' is not the JSON of train's options");
+  }
+  const nlohmann::json now = StoredArgs(*a);
+  for (auto it = now.begin(); it != now.end(); ++it) {
+    const std::string& option = it.key();
+    if (cmd.count(option) > 0 || !stored.contains(option)) continue;
+    const nlohmann::json& v = stored[option];
+    const auto bad = [&] {
+      throw InputError(source + ": checkpoint field 'command." + option + "': unexpected value " +
+                       v.dump());
+    };
+    try {
+      // Integers only when they fit their type (json_text.h), never narrowed.
+      auto value_of = [&](auto* type_tag) {
+        using T = std::remove_pointer_t<decltype(type_tag)>;
+        if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+          const std::optional<T> n = json_text::IntegerAs<T>(v);
+          if (!n) bad();
+          return *n;
+        } else {
+          return v.get<T>();
+        }
+      };
+      auto set = [&](auto& field) {
+        using T = std::decay_t<decltype(field)>;
+        field = value_of(static_cast<T*>(nullptr));
+      };
+      auto set_optional = [&](auto& field) {
+        using T = typename std::decay_t<decltype(field)>::value_type;
+        if (v.is_null()) {
+          field.reset();
+        } else {
+          field = value_of(static_cast<T*>(nullptr));
+        }
+      };
+      if (option == "--data") set(a->data);
+      else if (option == "--inputs") set(a->inputs);
+      else if (option == "--outputs") set(a->outputs);
+      else if (option == "--hidden") set(a->hidden);
+      else if (option == "--algorithm") set(a->algorithm);
+      else if (option == "--division") set(a->division);
+      else if (option == "--out") set(a->out);
+      else if (option == "--record") set(a->record);
+      else if (option == "--scaling") set(a->scaling);
+      else if (option == "--hidden-activation") set(a->hidden_activation);
+      else if (option == "--output-activation") set(a->output_activation);
+      else if (option == "--seed") set(a->seed);
+      else if (option == "--restarts") set(a->restarts);
+      else if (option == "--threads") set(a->threads);
+      else if (option == "--epochs") set_optional(a->epochs);
+      else if (option == "--max-fail") set_optional(a->max_fail);
+      else if (option == "--goal") set_optional(a->goal);
+      else if (option == "--min-grad") set_optional(a->min_grad);
+      else if (option == "--time") set_optional(a->time_s);
+      else if (option == "--learning-rate") set_optional(a->learning_rate);
+      else if (option == "--momentum") set_optional(a->momentum);
+      else if (option == "--regularization") set(a->regularization);
+      else if (option == "--matlab-legacy-2002") set(a->legacy_2002);
+      else if (option == "--init") set(a->init);
+      else if (option == "--refit-scalers") set(a->refit_scalers);
+      else if (option == "--stop") set(a->stop);
+      else if (option == "--strip") set(a->strip);
+      else if (option == "--min-progress") set(a->min_progress);
+      else if (option == "--checkpoint") set(a->checkpoint);
+      else if (option == "--checkpoint-every") set(a->checkpoint_every);
+    } catch (const nlohmann::json::exception&) {
+      bad();
+    }
+  }
+}
+
 CommandRun SetupTrain(CLI::App& parent) {
   auto* cmd = parent.add_subcommand("train", "Train a network soft sensor on a CSV file");
   auto a = std::make_shared<TrainArgs>();
-  cmd->add_option("--data", a->data, "CSV file with input and output columns")->required();
+  // --data, --inputs, --outputs and --out are required unless --resume gives them.
+  cmd->add_option("--data", a->data, "CSV file with input and output columns (required)");
   cmd->add_option("--inputs", a->inputs,
-                  "input columns, comma-separated; delays in samples after @: a,b@0,5,10")
-      ->required();
-  cmd->add_option("--outputs", a->outputs, "output columns, comma-separated")->required();
+                  "input columns, comma-separated; delays in samples after @: a,b@0,5,10 (required)");
+  cmd->add_option("--outputs", a->outputs, "output columns, comma-separated (required)");
   cmd->add_option("--hidden", a->hidden, "hidden layer sizes, e.g. 10 or 10,5; 0 = linear model")
       ->capture_default_str();
   cmd->add_option("--algorithm", a->algorithm,
@@ -199,13 +329,26 @@ CommandRun SetupTrain(CLI::App& parent) {
              std::numeric_limits<int>::max())
       ->capture_default_str();
   cmd->add_option("--resume", a->resume,
-                  "continue the run of this checkpoint (give the same options again)");
-  cmd->add_option("--out", a->out, "model file to write (JSON)")->required();
+                  "continue the run of this checkpoint; options not given are the checkpointed "
+                  "run's, options given must equal them");
+  cmd->add_option("--out", a->out, "model file to write (JSON) (required)");
   cmd->add_option("--record", a->record, "per-epoch training record CSV to write");
   cmd->add_flag("--json", a->json, "print one JSON summary object");
   cmd->add_flag("--quiet", a->quiet, "no progress line");
 
-  return [a]() -> int {
+  return [a, cmd]() -> int {
+    // --resume FILE: the options of the checkpointed run, where this command line gives none.
+    std::optional<train::TrainingCheckpoint> resumed;
+    if (!a->resume.empty()) {
+      resumed = train::LoadCheckpoint(a->resume);
+      if (!resumed->command.empty()) MergeStoredArgs(*cmd, resumed->command, a->resume, a.get());
+    }
+    for (const char* option : {"--data", "--inputs", "--outputs", "--out"}) {
+      if (cmd->count(option) == 0 && StoredValueMissing(*a, option)) {
+        throw InputError(std::string(option) + " is required (or --resume with a checkpoint that "
+                         "records it)");
+      }
+    }
     train::TrainOptions o;
     std::string hash;
     const train::DivisionSpec division = train::ParseDivision(a->division);
@@ -282,10 +425,11 @@ CommandRun SetupTrain(CLI::App& parent) {
       o.initial_model = train::LoadModel(a->init);
       o.refit_scalers = a->refit_scalers;
     }
-    if (!a->resume.empty()) {
-      o.resume = train::LoadCheckpoint(a->resume);
+    if (resumed) {
+      o.resume = std::move(resumed);
       o.resume_source = a->resume;
     }
+    o.checkpoint_command = StoredArgs(*a).dump();
     o.checkpoint_path = a->checkpoint;
     o.checkpoint_every = a->checkpoint_every;
     std::unique_ptr<InterruptScope> interrupt_scope;

@@ -366,6 +366,7 @@ std::string CheckpointToJson(const TrainingCheckpoint& checkpoint) {
   json fingerprint = json::array();
   for (const auto& [name, value] : checkpoint.fingerprint) fingerprint.push_back({name, value});
   j["fingerprint"] = fingerprint;
+  j["command"] = checkpoint.command;
   json restarts = json::array();
   for (const RestartCheckpoint& r : checkpoint.restarts) {
     json e;
@@ -398,6 +399,7 @@ TrainingCheckpoint CheckpointFromJson(std::string_view text, const std::string& 
     if (pair.size() != 2) in.Fail(at, "expected [name, value]");
     checkpoint.fingerprint.emplace_back(in.String(pair[0], at + "[0]"), in.String(pair[1], at + "[1]"));
   }
+  checkpoint.command = in.String(in.Field(root, "", "command"), "command");
   const json& restarts = in.Array(in.Field(root, "", "restarts"), "restarts");
   if (restarts.empty()) in.Fail("restarts", "must hold at least one restart");
   for (std::size_t k = 0; k < restarts.size(); ++k) {

@@ -347,6 +347,7 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
       options.data_hash.empty() ? Fnv1a64Hex(FormatCsv(table)) : options.data_hash;
   TrainingCheckpoint checkpoint;
   checkpoint.fingerprint = TrainingFingerprint(options, data_hash);
+  checkpoint.command = options.checkpoint_command;
   if (options.resume) {
     const std::string source =
         options.resume_source.empty() ? std::string("checkpoint") : options.resume_source;
@@ -357,6 +358,7 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
                        std::to_string(options.restarts));
     }
     checkpoint.restarts = options.resume->restarts;
+    if (options.checkpoint_command.empty()) checkpoint.command = options.resume->command;
   } else {
     checkpoint.restarts.resize(static_cast<std::size_t>(options.restarts));
   }

@@ -131,10 +131,16 @@ TEST_F(TrainResume, ACheckpointedRunResumedEqualsTheUninterruptedRun) {
   EXPECT_NE(r.err.find("epochs = 40"), std::string::npos) << r.err;
   // A damaged checkpoint is bad input naming the field.
   Write("bad.json", "{\"format\":\"propsense-training-checkpoint\",\"format_version\":1,"
-                    "\"fingerprint\":[],\"restarts\":[{\"status\":\"running\",\"state\":{}}]}");
+                    "\"fingerprint\":[],\"command\":\"\",\"restarts\":[{\"status\":\"running\","
+                    "\"state\":{}}]}");
   r = Run(common + " --resume " + Path("bad.json") + " --out " + Path("other.json"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("restarts[0].state.algorithm"), std::string::npos) << r.err;
+  r = Run("train --quiet --resume " + Path("missing.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  r = Run("train --quiet --epochs 10");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--data is required"), std::string::npos) << r.err;
   r = Run(common + " --checkpoint-every 5 --out " + Path("other.json"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("needs --checkpoint"), std::string::npos) << r.err;
@@ -189,7 +195,9 @@ TEST_F(TrainResume, SigintStopsCleanlyWithAnInterruptedModelAndALoadableCheckpoi
   const std::string args = "train --data " + Path("big.csv") +
                            " --inputs a_m,b_m,c_m --outputs y_n --hidden 30 --algorithm scg"
                            " --epochs 300 --max-fail 0 --quiet";
-  const Result resumed = Run(args + " --resume " + ck + " --checkpoint " + ck + " --out " + Path("r.json"));
+  // `--resume FILE` alone: the checkpoint repeats the run's options (here only --out differs).
+  const Result resumed =
+      Run("train --quiet --resume " + ck + " --checkpoint-every 100 --out " + Path("r.json"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   ASSERT_EQ(Run(args + " --out " + Path("full.json")).exit_code, 0);
   EXPECT_EQ(Weights(Slurp(Path("r.json"))), Weights(Slurp(Path("full.json"))));

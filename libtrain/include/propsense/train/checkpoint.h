@@ -46,6 +46,9 @@ using Fingerprint = std::vector<std::pair<std::string, std::string>>;
 
 struct TrainingCheckpoint {
   Fingerprint fingerprint;
+  // Kept as is for the caller (the CLI stores its arguments here so that `--resume FILE` alone
+  // can repeat them); not interpreted by the library.
+  std::string command;
   std::vector<RestartCheckpoint> restarts;  // one per restart, in restart order
 };
 

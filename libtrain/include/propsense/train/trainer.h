@@ -72,6 +72,7 @@ struct TrainOptions {
   // interrupted) and when it finishes.
   std::string checkpoint_path;
   int checkpoint_every = 0;
+  std::string checkpoint_command;  // stored in the checkpoint as is (TrainingCheckpoint::command)
   // Raised (e.g. by a SIGINT handler): every restart stops at its next epoch end with
   // kInterrupted, restarts not begun are left pending, the checkpoint is written and the
   // report says interrupted (its model is the best of what was trained).
