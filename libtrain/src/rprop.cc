@@ -7,6 +7,7 @@
 #include "internal/evaluate.h"
 #include "internal/option_check.h"
 #include "propsense/train/epoch_monitor.h"
+#include "propsense/train/error.h"
 
 namespace propsense::train {
 
@@ -77,7 +78,27 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
   Vector x_trial(n);
   EpochValues values;
   values.step = delta.maxCoeff();
-  bool running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  bool running;
+  if (hooks.resume != nullptr) {
+    const TrainerState& state = *hooks.resume;
+    running = monitor.Resume(state, x);
+    cost = state.Scalar("cost");
+    gradient = state.VectorOf("gradient", n);
+    previous_gradient = state.VectorOf("previous_gradient", n);
+    delta = state.VectorOf("delta", n);  // the update values, random start included
+    if (!(delta.minCoeff() >= options.delta_min && delta.maxCoeff() <= options.delta_max)) {
+      throw InputError("checkpoint: trainer state 'delta' has update values outside [delta_min, "
+                       "delta_max]");
+    }
+  } else {
+    running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+  }
+  monitor.SetStateWriter([&](TrainerState* state) {
+    state->scalars["cost"] = cost;
+    state->vectors["gradient"] = gradient;
+    state->vectors["previous_gradient"] = previous_gradient;
+    state->vectors["delta"] = delta;
+  });
   while (running) {
     // Riedmiller & Braun (1993) update-value rule: adapt each Delta from the sign of g_prev * g.
     for (Eigen::Index i = 0; i < n; ++i) {
