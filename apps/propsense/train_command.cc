@@ -31,7 +31,7 @@ struct TrainArgs {
   std::string division = "random:0.7,0.15,0.15", out, record;
   std::string scaling = "mapminmax", hidden_activation = "tansig", output_activation = "purelin";
   std::uint64_t seed = 1;
-  int restarts = 1, threads = 0;
+  int restarts = 1, threads = 0, training_threads = 1;
   std::optional<int> epochs, max_fail;
   std::optional<double> goal, min_grad, time_s, learning_rate, momentum;
   double regularization = 0.0;
@@ -157,6 +157,7 @@ nlohmann::json StoredArgs(const TrainArgs& a) {
           {"--seed", a.seed},
           {"--restarts", a.restarts},
           {"--threads", a.threads},
+          {"--training-threads", a.training_threads},
           {"--epochs", opt(a.epochs)},
           {"--max-fail", opt(a.max_fail)},
           {"--goal", opt(a.goal)},
@@ -243,6 +244,7 @@ void MergeStoredArgs(const CLI::App& cmd, const std::string& stored_text, const 
       else if (option == "--seed") set(a->seed);
       else if (option == "--restarts") set(a->restarts);
       else if (option == "--threads") set(a->threads);
+      else if (option == "--training-threads") set(a->training_threads);
       else if (option == "--epochs") set_optional(a->epochs);
       else if (option == "--max-fail") set_optional(a->max_fail);
       else if (option == "--goal") set_optional(a->goal);
@@ -290,6 +292,11 @@ CommandRun SetupTrain(CLI::App& parent) {
       ->capture_default_str();
   AddInteger(cmd, "--threads", a->threads, "threads for the restarts (0: one per core)", 0,
              train::TrainOptions::kMaxThreads)
+      ->capture_default_str();
+  AddInteger(cmd, "--training-threads", a->training_threads,
+             "threads inside one training's evaluations (0: one per core; results are "
+             "bit-identical for a given count)",
+             0, train::TrainOptions::kMaxThreads)
       ->capture_default_str();
   AddInteger(cmd, "--epochs", a->epochs, "maximum epochs (default 1000)", 0,
              std::numeric_limits<int>::max());
@@ -379,6 +386,7 @@ CommandRun SetupTrain(CLI::App& parent) {
     o.seed = a->seed;
     o.restarts = a->restarts;
     o.threads = a->threads;
+    o.training_threads = a->training_threads;
     o.regularization = a->regularization;
     const auto scaling = train::ScalingMethodFromString(a->scaling);
     if (!scaling) throw InputError("--scaling '" + a->scaling + "': expected mapminmax, mapstd or none");
@@ -463,7 +471,18 @@ CommandRun SetupTrain(CLI::App& parent) {
     OutputFiles outputs;
     outputs.Stage(a->out, train::ModelFileText(a->out, report.model));
     if (!a->record.empty()) {
-      outputs.Stage(a->record, train::FormatCsv(train::TrainingRecordTable(report.summary.record)));
+      const train::Table record = train::TrainingRecordTable(report.summary.record);
+      const std::string record_text = train::FormatCsv(record);
+      // Read back as `csv check` would (the record holds nan for epochs without validation):
+      // nothing is written that our own reader rejects.
+      train::CsvReadOptions read_back;
+      read_back.allow_non_finite = true;
+      const train::Table reread = train::ParseCsv(record_text, a->record, read_back);
+      if (reread.num_rows() != record.num_rows() || reread.column_names() != record.column_names()) {
+        throw propsense::RunError("the training record for '" + a->record +
+                       "' does not read back as written; nothing was written");
+      }
+      outputs.Stage(a->record, record_text);
     }
     outputs.Commit();
     if (a->json) {

@@ -160,6 +160,7 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
             (scaling->remove_constant_rows ? "1" : "0") + ";" + X(scaling->max_range));
   }
   add("regularization", X(o.regularization));
+  add("training_threads", std::to_string(o.training_threads));
   add("algorithm", o.AlgorithmName());
   const MinimizerOptions& m = o.minimizer;
   const StoppingCriteria& st = m.stopping;
@@ -250,6 +251,10 @@ bool TrainOptions::IsValid(std::string* error) const {
   if (threads < 0 || threads > kMaxThreads) {
     return fail("train.threads must be in [0, " + std::to_string(kMaxThreads) + "], got " +
                 std::to_string(threads));
+  }
+  if (training_threads < 0 || training_threads > kMaxThreads) {
+    return fail("train.training_threads must be in [0, " + std::to_string(kMaxThreads) +
+                "], got " + std::to_string(training_threads));
   }
   if (!(regularization >= 0.0 && regularization <= 1.0)) {
     return fail("train.regularization must be in [0, 1]");
@@ -372,7 +377,11 @@ TrainReport TrainNetwork(const Table& table, const TrainOptions& options) {
       try {
         RestartRun& run = runs[static_cast<std::size_t>(k)];
         const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(k);
-        NetworkObjective objective(spec, x_scaled[0], y_scaled[0], options.regularization);
+        NetworkObjectiveOptions objective_options;
+        objective_options.regularization = options.regularization;
+        objective_options.threads = options.training_threads;
+        objective_options.start_thread = options.start_thread;
+        NetworkObjective objective(spec, x_scaled[0], y_scaled[0], objective_options);
         std::unique_ptr<NetworkObjective> validation, test;
         if (x_scaled[1].cols() > 0) {
           validation = std::make_unique<NetworkObjective>(spec, x_scaled[1], y_scaled[1]);

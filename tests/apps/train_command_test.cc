@@ -129,6 +129,16 @@ TEST_F(TrainResume, ACheckpointedRunResumedEqualsTheUninterruptedRun) {
           " --out " + Path("other.json"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("epochs = 40"), std::string::npos) << r.err;
+  // Threads inside one training change the reduction's rounding, so they are part of what a
+  // resume must repeat; out of range is a usage error.
+  r = Run(common + " --training-threads 2 --resume " + Path("ck.json") + " --out " +
+          Path("other.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("training_threads = 1, this run has training_threads = 2"), std::string::npos)
+      << r.err;
+  r = Run(common + " --training-threads -1 --out " + Path("other.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--training-threads"), std::string::npos) << r.err;
   // A damaged checkpoint is bad input naming the field.
   Write("bad.json", "{\"format\":\"propsense-training-checkpoint\",\"format_version\":1,"
                     "\"fingerprint\":[],\"command\":\"\",\"restarts\":[{\"status\":\"running\","

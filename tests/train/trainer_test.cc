@@ -258,6 +258,34 @@ TEST(TrainOptions, RestartsAndThreadsHaveUpperLimits) {
   EXPECT_EQ(error, "train.threads must be in [0, 1024], got 1025");
 }
 
+// Threads inside one training: LM on 12000 rows (8400 for training) puts at least two chunks of normal equations on
+// threads (started through start_thread, counted); the same count gives the same bits, and
+// 1 vs 2 threads differ only by the reduction's rounding over a few epochs.
+TEST(TrainNetwork, TrainingThreadsSplitOneTrainingWithTheSameBitsPerCount) {
+  TrainOptions o = Options(Algorithm::kLevenbergMarquardt);
+  o.minimizer.stopping.max_epochs = 5;
+  const Table t = SinPlusSquare(12000, 7);
+  const TrainReport one = TrainNetwork(t, o);
+  o.training_threads = 2;
+  int starts = 0;
+  o.start_thread = [&starts](std::function<void()> body) {
+    ++starts;
+    return std::thread(std::move(body));
+  };
+  const TrainReport two = TrainNetwork(t, o);
+  const int starts_first = starts;
+  const TrainReport two_again = TrainNetwork(t, o);
+  ASSERT_TRUE(one.success && two.success && two_again.success) << two.message;
+  EXPECT_GT(starts_first, 0);
+  EXPECT_EQ(two.model.weights, two_again.model.weights);
+  EXPECT_LT((one.model.weights - two.model.weights).norm(), 1e-8 * one.model.weights.norm());
+  EXPECT_NE(TrainingFingerprint(o, "h"), TrainingFingerprint(Options(Algorithm::kLevenbergMarquardt), "h"));
+  o.training_threads = TrainOptions::kMaxThreads + 1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "train.training_threads must be in [0, 1024], got 1025");
+}
+
 }  // namespace
 }  // namespace propsense::train
 

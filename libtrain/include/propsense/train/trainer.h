@@ -49,6 +49,11 @@ struct TrainOptions {
   std::uint64_t seed = 1;        // division, and restart k initialises from seed + k
   int restarts = 1;              // in [1, kMaxRestarts]
   int threads = 0;               // 0: one per core (at most `restarts`); <= kMaxThreads
+  // Threads inside one training's cost, gradient and normal-equation evaluations
+  // (NetworkObjectiveOptions::threads): 1 = the restart's own thread; 0 = one per core. The
+  // result is bit-identical for a given count (fixed-order reduction), so it belongs to the
+  // options a checkpoint checks. Each of the `threads` restart threads starts this many.
+  int training_threads = 1;      // in [0, kMaxThreads]
   static constexpr int kMaxRestarts = 100000;
   static constexpr int kMaxThreads = 1024;
   // Starts the restart threads; a start that fails leaves its restarts to the others
