@@ -374,3 +374,64 @@ TEST(TrainNetworkInit, AnArchitectureMismatchNamesTheField) {
 
 }  // namespace
 }  // namespace propsense::train
+
+namespace propsense::train {
+namespace {
+
+// Early stopping through TrainNetwork on a real validation split: a 20-hidden net on 40 noisy
+// training rows overfits, MATLAB's max_fail rule stops it, and the model returned is the best
+// validation epoch's. Independent check: with scaling off the record's validation cost is the
+// plain MSE, so the model's own predictions on the validation rows (block division: the second
+// half of the file) must reproduce the record's minimum, not the last epoch's value.
+TEST(TrainNetwork, EarlyStoppingReturnsTheBestValidationEpochsWeights) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const int n = 80;
+  Matrix v(n, 2);
+  for (int i = 0; i < n; ++i) {
+    v(i, 0) = u(rng);
+    v(i, 1) = std::sin(3.0 * v(i, 0)) + noise(rng);
+  }
+  const Table table({"x_m", "y_n"}, v);
+  TrainOptions o;
+  o.inputs = ParseInputList("x_m");
+  o.outputs = {"y_n"};
+  o.hidden_sizes = {20};
+  o.division.method = DivisionMethod::kBlock;
+  o.division.train = 0.5;
+  o.division.validation = 0.5;
+  o.division.test = 0.0;
+  o.input_scaling.method = ScalingMethod::kNone;
+  o.output_scaling.method = ScalingMethod::kNone;
+  o.minimizer.algorithm = Algorithm::kScaledConjugateGradient;
+  o.minimizer.stopping.max_epochs = 5000;
+  o.minimizer.stopping.max_fail = 6;
+  o.seed = 5;
+  const TrainReport r = TrainNetwork(table, o);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.num_train, 40);
+  ASSERT_EQ(r.num_validation, 40);
+  const TrainingSummary& s = r.summary;
+  ASSERT_EQ(s.stop_reason, StopReason::kMaxFail) << s.BriefReport();
+  ASSERT_LT(s.best_epoch, s.epochs);
+  EXPECT_EQ(s.epochs - s.best_epoch, 6);  // six failures in a row after the best epoch
+  double best = std::numeric_limits<double>::infinity();
+  int best_at = -1;
+  for (const EpochRecord& e : s.record) {
+    if (e.validation_cost < best) {
+      best = e.validation_cost;
+      best_at = e.epoch;
+    }
+  }
+  EXPECT_EQ(best_at, s.best_epoch);
+  const double last = s.record.back().validation_cost;
+  ASSERT_GT(last, best);
+  const Table validation_rows({"x_m", "y_n"}, v.bottomRows(40).eval());
+  const Prediction p = Predict(r.model, validation_rows);
+  const double mse = (p.values.row(0).transpose() - v.col(1).tail(40)).squaredNorm() / 40.0;
+  EXPECT_NEAR(mse, best, 1e-12 * best);
+}
+
+}  // namespace
+}  // namespace propsense::train
