@@ -124,9 +124,10 @@ TrainingSummary MinimizeScaledConjugateGradient(DifferentiableFunction& f,
       r = -gradient;
       lambda_bar = 0.0;
       success = true;
-      // Restart every N epochs (MATLAB: rem(epoch, N) == 0), else Moller's beta.
-      const int epoch = monitor.epoch() + 1;
-      if (epoch % n == 0) {
+      // Restart every N epochs, else Moller's beta. MATLAB R2012b trainscg tests rem(epoch, N)
+      // == 0 on the 0-based epoch of this step, so the direction after the first successful
+      // step is already steepest descent.
+      if (monitor.epoch() % n == 0) {
         p = r;
       } else {
         const double beta = (r.squaredNorm() - r_new_dot_r_old) / mu;
@@ -138,8 +139,9 @@ TrainingSummary MinimizeScaledConjugateGradient(DifferentiableFunction& f,
       lambda_bar = lambda;
       success = false;
     }
-    // Step 8: increase the scale when the quadratic model was poor.
-    if (comparison < 0.25) lambda += delta * (1.0 - comparison) / p_squared;
+    // Step 8: increase the scale when the quadratic model was poor (MATLAB skips it when the new
+    // direction is zero, which would divide by |p|^2 = 0).
+    if (comparison < 0.25 && p_squared != 0.0) lambda += delta * (1.0 - comparison) / p_squared;
     values.step = alpha;
     values.lambda = lambda;
     running = monitor.EndEpoch(*x, cost, gradient.norm(), values);

@@ -64,8 +64,8 @@ TEST(ScaledConjugateGradient, FirstTwoStepsMatchAHandComputationOnAQuadratic) {
   double comparison = 2.0 * delta * (cost(w) - cost(w1)) / (mu * mu);
   ASSERT_GE(comparison, 0.75);  // success, lambda / 4
   Vector r1 = b - a * w1;
-  const double beta = (r1.squaredNorm() - r1.dot(r)) / mu;
-  p = r1 + beta * p;
+  // MATLAB R2012b restarts after the successful step of epoch 0 (rem(0, N) == 0): p = r.
+  p = r1;
   lambda *= 0.25;
   const double lambda1 = lambda;
   // Epoch 2 (success, lambda_bar = 0).
@@ -93,8 +93,8 @@ TEST(ScaledConjugateGradient, FirstTwoStepsMatchAHandComputationOnAQuadratic) {
   EXPECT_NEAR(two.record[2].step, alpha2, 1e-7 * std::abs(alpha2));
   EXPECT_NEAR(two.record[2].lambda, lambda2, 1e-12 * lambda2);
   EXPECT_NEAR((x - w2).norm(), 0.0, 1e-8);
-  // Two conjugate steps minimise a 2-D quadratic (up to the tiny lambda): w* = A^{-1} b.
-  EXPECT_NEAR((x - a.inverse() * b).norm(), 0.0, 1e-5);
+  // The restart makes the second step steepest descent, which still lowers the cost.
+  EXPECT_LT(cost(w2), cost(w1));
 }
 
 TEST(ScaledConjugateGradient, MakesTheCurvatureEstimatePositiveOnNegativeCurvature) {

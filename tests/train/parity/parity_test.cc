@@ -283,13 +283,6 @@ TEST(MatlabParity, TrainrpFirstEpochs) {
 // --- trainscg ------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainscgFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainscg restarts (p = -g) after a successful step when "
-         "rem(epoch, N) == 0 for the 0-based epoch of that step (R2012b: rem(epoch, N) == 1, "
-         "1-based), i.e. right after the first successful step and every N after; libtrain "
-         "tests (epoch + 1) % N, one epoch out of phase (and step 8 does not skip |p|^2 == 0 "
-         "as MATLAB does); split at epoch 2: perf 0.155092813423644 vs MATLAB "
-         "0.18711430063281173";
   const Fixture fixture = Small();
   // Nine epochs: they include both restarts (after the steps of epochs 0 and 7, N = 7), and SCG's
   // curvature probe divides gradient rounding by sigma_k = sigma / |p|, so two correct

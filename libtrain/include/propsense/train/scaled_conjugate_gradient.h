@@ -21,7 +21,8 @@ inline constexpr double kScaledConjugateGradientMinGradient = 1e-6;
 
 // Each epoch is one pass of Moller's steps 2-8 (successful or not): at most 2 gradient
 // evaluations and 1 cost evaluation. The record's step is alpha, lambda the scale after the
-// epoch.
+// epoch. After a successful step of (0-based) epoch e, p = r when rem(e, N) == 0 (MATLAB R2012b:
+// the first successful step is followed by steepest descent, then every N epochs).
 TrainingSummary MinimizeScaledConjugateGradient(DifferentiableFunction& f,
                                                 const ScaledConjugateGradientOptions& options,
                                                 const StoppingCriteria& stopping, Vector* x,
