@@ -92,6 +92,9 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
     }
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+    // MATLAB R2012b trainrp starts with gX_old = gX, so every update value is already
+    // increased once before the first step; iRPROP- (Igel & Huesken 2000) starts from 0.
+    if (options.variant == RpropVariant::kMatlab) previous_gradient = gradient;
   }
   monitor.SetStateWriter([&](TrainerState* state) {
     state->scalars["cost"] = cost;

@@ -31,12 +31,13 @@ Vector RunEpochs(RpropOptions options, int epochs) {
 
 TEST(Rprop, MatlabVariantGrowsKeptSignsAndShrinksFlippedOnes) {
   RpropOptions options;
-  EXPECT_EQ(RunEpochs(options, 1), (Vector{{0.07, 0.07}}));
-  // Epoch 2: weight 1 keeps its sign, Delta = 0.07 * 1.2; weight 2 flipped, Delta = 0.035 and
+  // MATLAB R2012b starts with gX_old = gX: the first step is already 0.07 * 1.2 = 0.084.
+  EXPECT_EQ(RunEpochs(options, 1), (Vector{{0.084, 0.084}}));
+  // Epoch 2: weight 1 keeps its sign, Delta = 0.084 * 1.2; weight 2 flipped, Delta = 0.042 and
   // the step is taken with the new sign.
   const Vector x2 = RunEpochs(options, 2);
-  EXPECT_NEAR(x2[0], 0.07 + 0.084, 1e-15);
-  EXPECT_NEAR(x2[1], 0.07 - 0.035, 1e-15);
+  EXPECT_NEAR(x2[0], 0.084 + 0.1008, 1e-15);
+  EXPECT_NEAR(x2[1], 0.084 - 0.042, 1e-15);
 }
 
 TEST(Rprop, IRpropMinusSkipsAWeightWhoseGradientFlipped) {

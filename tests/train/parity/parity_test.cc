@@ -270,11 +270,6 @@ TEST(MatlabParity, TraingdxWithRejectedEpochs) {
 // --- trainrp -------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainrpFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainrp takes gX_old = gX at epoch 0, so every step size "
-         "is already delta0 * delt_inc = 0.084 on the first step; libtrain starts from g_old = "
-         "0 (first step 0.07); split at epoch 1: perf 1.5669512011337519 vs MATLAB "
-         "1.4775064405959031";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kRprop),
                parity::TrainRp(fixture.reference, fixture.x0, kEpochs));

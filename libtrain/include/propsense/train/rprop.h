@@ -35,7 +35,8 @@ struct RpropOptions {             // trainrp defaults
 
 inline constexpr double kRpropMinGradient = 1e-5;  // trainrp min_grad
 
-// One gradient evaluation per epoch; the record's step is the largest Delta.
+// One gradient evaluation per epoch; the record's step is the largest Delta. trainrp starts with
+// g_prev = g (MATLAB R2012b), so every Delta grows once before the first step; iRPROP- from 0.
 TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& options,
                               const StoppingCriteria& stopping, Vector* x,
                               const TrainingHooks& hooks = {});
