@@ -68,6 +68,12 @@ TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
     lr = state.Scalar("learning_rate", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());        // traingda/traingdx adapt it
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
+    // MATLAB R2012b traingdm/traingdx start their momentum term at dX = -lr g(x0), so the first
+    // step is -lr g (not -(1 - mc) lr g).
+    if (variant == GradientDescentVariant::kMomentum ||
+        variant == GradientDescentVariant::kAdaptiveMomentum) {
+      step.noalias() = -lr * gradient;
+    }
   }
   monitor.SetStateWriter([&](TrainerState* state) {
     state->scalars["cost"] = cost;
@@ -83,12 +89,10 @@ TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
         step.noalias() = -lr * gradient;  // traingd/traingda: dX = lr dperf/dX
         break;
       case GradientDescentVariant::kMomentum:
-        // traingdm (MATLAB doc): dX = mc dXprev + lr (1 - mc) dperf/dX.
-        step = mc * step - lr * (1.0 - mc) * gradient;
-        break;
       case GradientDescentVariant::kAdaptiveMomentum:
-        // traingdx (MATLAB doc): dX = mc dXprev + lr mc dperf/dX.
-        step = mc * step - lr * mc * gradient;
+        // traingdm and traingdx (MATLAB R2012b code; the traingdx page's "lr mc" is not what
+        // it computes): dX = mc dXprev + (1 - mc) lr (-dperf/dX).
+        step = mc * step - (1.0 - mc) * lr * gradient;
         break;
     }
     x_trial.noalias() = *x + step;
@@ -99,7 +103,9 @@ TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
       // traingda/traingdx: reject when the cost grows by more than max_perf_inc.
       if (!ok || trial_cost / cost > options.max_perf_increase) {
         lr *= options.lr_decrease;
-        step.setZero();  // the rejected change does not carry momentum
+        // MATLAB R2012b traingdx restarts the momentum term at dX = -lr_new g after a
+        // rejection (traingda recomputes its step anyway).
+        step.noalias() = -lr * gradient;
         if (monitor.stopped()) break;  // too many non-finite trials in a row
       } else {
         if (trial_cost < cost) lr *= options.lr_increase;

@@ -36,20 +36,21 @@ TEST(GradientDescent, FirstTwoStepsFollowEachVariantsMatlabRule) {
     RunGd(f, GradientDescentVariant::kPlain, &x, 2);
     EXPECT_LT((x - x2).norm(), 1e-14);
   }
-  // traingdm: dX = mc dX_prev - lr (1 - mc) g.
+  // traingdm (MATLAB R2012b code): dX = mc dX_prev - (1 - mc) lr g from dX = -lr g(x0), so the
+  // first step is -lr g(x0).
   {
-    const Vector d1 = -lr * (1.0 - mc) * Gradient(f, x0);
+    const Vector d1 = -lr * Gradient(f, x0);
     const Vector x1 = x0 + d1;
-    const Vector x2 = x1 + mc * d1 - lr * (1.0 - mc) * Gradient(f, x1);
+    const Vector x2 = x1 + mc * d1 - (1.0 - mc) * lr * Gradient(f, x1);
     Vector x = x0;
     RunGd(f, GradientDescentVariant::kMomentum, &x, 2);
     EXPECT_LT((x - x2).norm(), 1e-14);
   }
-  // traingdx: dX = mc dX_prev - lr mc g, with lr *= 1.05 after each improving step.
+  // traingdx: the same momentum form, with lr *= 1.05 after each improving step.
   {
-    const Vector d1 = -lr * mc * Gradient(f, x0);
+    const Vector d1 = -lr * Gradient(f, x0);
     const Vector x1 = x0 + d1;
-    const Vector x2 = x1 + mc * d1 - 1.05 * lr * mc * Gradient(f, x1);
+    const Vector x2 = x1 + mc * d1 - (1.0 - mc) * 1.05 * lr * Gradient(f, x1);
     Vector x = x0;
     const TrainingSummary summary = RunGd(f, GradientDescentVariant::kAdaptiveMomentum, &x, 2);
     EXPECT_LT((x - x2).norm(), 1e-14);

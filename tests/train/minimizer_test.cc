@@ -280,6 +280,9 @@ TEST_P(EveryAlgorithm, StopsAtMaxEpochs) {
   Vector x = WoodResiduals::Start();
   MinimizerOptions options = OptionsFor(GetParam());
   options.stopping.max_epochs = 4;
+  // traingdm's first step is the full -lr g (MATLAB R2012b), and the momentum carries it on:
+  // at lr = 1e-3 Wood's cost rises over four epochs (3199 -> 4904); 1e-4 lowers it.
+  options.gradient_descent.learning_rate = 1e-4;
   const TrainingSummary summary = Minimize(f, options, &x);
   EXPECT_EQ(summary.stop_reason, StopReason::kMaxEpochs) << summary.BriefReport();
   EXPECT_EQ(summary.epochs, 4);

@@ -205,10 +205,6 @@ TEST(MatlabParity, TraingdFirstEpochs) {
 }
 
 TEST(MatlabParity, TraingdmFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdm starts its momentum term at dX = -lr g(x0) "
-         "(first step -lr g), libtrain at dX = 0 (first step -(1 - mc) lr g); split at epoch "
-         "1: perf 2.0694568060701988 vs MATLAB 1.9461261590050092";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kGradientDescentMomentum),
                parity::TrainGdm(fixture.reference, fixture.x0, kEpochs));
@@ -237,22 +233,12 @@ TEST(MatlabParity, TraingdaWithRejectedEpochs) {
 }
 
 TEST(MatlabParity, TraingdxFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdx's step is dX = mc dX + (1 - mc) lr (-g) from dX "
-         "= -lr g(x0), reset to dX = -lr_new g after a rejected epoch; libtrain uses mc lr "
-         "(the documentation's formula), starts from dX = 0 and zeroes dX on rejection; split "
-         "at epoch 1: perf 1.9595855095123347 vs MATLAB 1.9461261590050092";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kGradientDescentAdaptiveMomentum),
                parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, true));
 }
 
 TEST(MatlabParity, TraingdxWithRejectedEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdx's (1 - mc) lr step from dX = -lr g(x0) and its "
-         "reset dX = -lr_new g after a rejection (libtrain: mc lr, from 0, zeroed); with lr = "
-         "2 the first three epochs are rejected by both; split at epoch 4 (first accepted "
-         "step): perf 1.2259866930197418 vs MATLAB 1.5677053209285134";
   const Fixture fixture = Small();
   parity::GdParams params;
   params.lr = 2.0;

@@ -11,7 +11,7 @@ enum class GradientDescentVariant {
   kPlain,             // traingd:  dX = -lr g
   kMomentum,          // traingdm: dX = mc dX_prev - (1 - mc) lr g
   kAdaptive,          // traingda: dX = -lr g with the lr_inc / lr_dec / max_perf_inc rules
-  kAdaptiveMomentum,  // traingdx: dX = mc dX_prev - mc lr g with the traingda rules
+  kAdaptiveMomentum,  // traingdx: dX = mc dX_prev - (1 - mc) lr g with the traingda rules
 };
 
 struct GradientDescentOptions {
@@ -28,7 +28,8 @@ inline constexpr double kGradientDescentMinGradient = 1e-5;
 
 // One gradient evaluation per epoch. For the adaptive variants an epoch whose new cost exceeds
 // max_perf_increase times the old one is rejected (x kept, lr *= lr_decrease, and for traingdx
-// the momentum memory cleared); otherwise it is accepted and lr *= lr_increase when the cost fell.
+// the momentum term restarted at dX = -lr g); otherwise it is accepted and lr *= lr_increase when
+// the cost fell. traingdm and traingdx start from dX = -lr g(x0) (MATLAB R2012b).
 // The record's step is the learning rate used in the epoch.
 TrainingSummary MinimizeGradientDescent(DifferentiableFunction& f,
                                         GradientDescentVariant variant,
