@@ -37,7 +37,7 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
   EpochMonitor monitor(kName, stopping, kLevenbergMarquardtMinGradient, 6, hooks);
   const Eigen::Index n = x->size();
   internal::DampedSolver solver(n);
-  Vector jt_r(n), step(n), x_trial(n);
+  Vector jt_r(n), rhs(n), step(n), x_trial(n);
   Matrix jt_j(n, n);
   double sum_squared = 0.0;
   double cost = 0.0;
@@ -71,12 +71,23 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
     state->vectors["jt_r"] = jt_r;
     state->matrices["jt_j"] = jt_j;
   });
+  // R2012b trainlm normalises J^T J and J^T e by the number of error elements for mse, so mu
+  // damps the mean (Hagan & Menhaj 1994 step on the mse scale); kLegacy uses the plain sums.
+  const double normalisation =
+      options.release == LevenbergMarquardtRelease::kR2012b ? 1.0 / static_cast<double>(m) : 1.0;
   while (running) {
+    // MATLAB trainlm stops at the start of an epoch when mu >= mu_max.
+    if (mu >= options.mu_max) {
+      monitor.Stop(StopReason::kMuMax);
+      break;
+    }
     // Increase mu until the cost falls (MATLAB trainlm).
     bool accepted = false;
     double trial_cost = 0.0;
+    rhs.noalias() = normalisation * jt_r;
     while (mu <= options.mu_max) {
-      if (solver.Solve(jt_j, 1.0, mu, jt_r, &step)) {  // (J^T J + mu I) dx = -J^T r
+      // (J^T J / m + mu I) dx = -J^T r / m   (R2012b; kLegacy: m = 1)
+      if (solver.Solve(jt_j, normalisation, mu, rhs, &step)) {
         x_trial.noalias() = *x + step;
         if (internal::EvaluateCost(f, x_trial, monitor, &trial_cost) && trial_cost < cost) {
           accepted = true;
@@ -88,8 +99,13 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
       if (monitor.stopped() || monitor.TimeExceeded()) break;
     }
     if (!accepted) {
-      if (!monitor.stopped()) monitor.Stop(StopReason::kMuMax);
-      break;
+      if (monitor.stopped()) break;  // time or non-finite trials
+      // The epoch in which mu passed mu_max counts, weights unchanged (MATLAB R2012b); the
+      // stop comes from the mu test at the start of the next epoch.
+      values.mu = mu;
+      values.step = 0.0;
+      running = monitor.EndEpoch(*x, cost, gradient_norm(), values);
+      continue;
     }
     x->swap(x_trial);
     cost = trial_cost;

@@ -102,6 +102,8 @@ MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm) {
     options.stopping.min_gradient = 1e-6;
     options.stopping.max_fail = 5 + 1;  // 2002: stop when numFail > 5
   }
+  // NNT 4's trainlm step with the plain sums.
+  options.levenberg_marquardt.release = LevenbergMarquardtRelease::kLegacy;
   return options;
 }
 

@@ -26,14 +26,15 @@ struct HandStep {
   int trials;
 };
 
-// One trainlm epoch by hand: (J^T J + mu I) dx = -J^T r solved by Cramer's rule, mu *= 10
-// until the cost falls, then mu *= 0.1.
+// One trainlm epoch by hand: (J^T J / m + mu I) dx = -J^T r / m (R2012b, m = 2 residuals)
+// solved by Cramer's rule, mu *= 10 until the cost falls, then mu *= 0.1.
 HandStep HandEpoch(double x1, double x2, double mu) {
+  const double m = 2.0;
   const double r1 = 10.0 * (x2 - x1 * x1), r2 = 1.0 - x1;
   const double j11 = -20.0 * x1, j12 = 10.0, j21 = -1.0, j22 = 0.0;
-  const double a11 = j11 * j11 + j21 * j21, a12 = j11 * j12 + j21 * j22,
-               a22 = j12 * j12 + j22 * j22;
-  const double b1 = -(j11 * r1 + j21 * r2), b2 = -(j12 * r1 + j22 * r2);
+  const double a11 = (j11 * j11 + j21 * j21) / m, a12 = (j11 * j12 + j21 * j22) / m,
+               a22 = (j12 * j12 + j22 * j22) / m;
+  const double b1 = -(j11 * r1 + j21 * r2) / m, b2 = -(j12 * r1 + j22 * r2) / m;
   for (int trial = 1;; ++trial) {
     const double m11 = a11 + mu, m22 = a22 + mu;
     const double det = m11 * m22 - a12 * a12;
@@ -124,7 +125,8 @@ TEST(LevenbergMarquardt, StopsWhenMuExceedsMuMax) {
   const TrainingSummary summary =
       MinimizeLevenbergMarquardt(f, LevenbergMarquardtOptions{}, StoppingCriteria{}, &x);
   EXPECT_EQ(summary.stop_reason, StopReason::kMuMax) << summary.BriefReport();
-  EXPECT_EQ(summary.epochs, 0);
+  // MATLAB R2012b counts the epoch in which mu passed mu_max (weights unchanged).
+  EXPECT_EQ(summary.epochs, 1);
   EXPECT_EQ(x, RosenbrockResiduals::Start());
   // mu = 1e-3, 1e-2, ..., 1e10: 14 trials, plus the initial cost.
   EXPECT_EQ(summary.num_cost_evaluations, 15);

@@ -507,11 +507,6 @@ TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
 // --- Levenberg-Marquardt and Bayesian regularisation ---------------------------------------------
 
 TEST(MatlabParity, TrainlmR2012bFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainlm forms jj = J^T J / m and je = J^T e / m for mse "
-         "(m = 8 error elements here), dX = -(jj + mu I) \\ je; libtrain solves with the plain "
-         "sums (the 2008 step), so mu acts on the sum; split at epoch 1: perf "
-         "1.7397971195388418 vs MATLAB 0.2517490542871067";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kLevenbergMarquardt),
                parity::TrainLm(fixture.reference, fixture.x0, kEpochs, true));
@@ -531,10 +526,6 @@ TEST(MatlabParity, TrainlmLegacy2002PresetKeepsTheSumStep) {
 // epoch's test mu >= mu_max. The case: a start where the first trial at mu fails, with mu_max
 // between mu and mu * mu_inc, so MATLAB reports one epoch.
 TEST(MatlabParity, TrainlmCountsTheEpochInWhichMuPassesMuMax) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: the epoch in which mu passes mu_max counts (weights "
-         "unchanged; the stop comes at the next epoch's test mu >= mu_max), so MATLAB reports "
-         "1 epoch here; libtrain stops inside the epoch and reports 0";
   const Fixture fixture = Small();
   parity::LmParams params;
   Vector start;
