@@ -128,18 +128,26 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
       if (!monitor.stopped()) monitor.Stop(StopReason::kMuMax);
       break;
     }
-    // gamma = N - alpha tr((beta J^T J + alpha I)^{-1}) with J^T J from the start of the epoch
-    // (MacKay 1992, effective number of parameters, with the Gauss–Newton Hessian of
-    // Foresee & Hagan 1997).
-    const double trace = solver.TraceOfDampedInverse(jt_j, beta, alpha);
-    if (std::isfinite(trace)) {
-      gamma = std::clamp(num_parameters - alpha * trace, 0.0, num_parameters);
+    // gamma = N - alpha tr((beta J^T J + alpha I)^{-1}) (MacKay 1992, effective number of
+    // parameters, with the Gauss–Newton Hessian of Foresee & Hagan 1997). kLegacy (NNT 4, 2008)
+    // takes J^T J from the start of the epoch and this code kept gamma in [0, N]; R2012b
+    // re-evaluates the Jacobian at the new point first and does not clamp.
+    const bool legacy = options.release == LevenbergMarquardtRelease::kLegacy;
+    if (legacy) {
+      const double trace = solver.TraceOfDampedInverse(jt_j, beta, alpha);
+      if (std::isfinite(trace)) {
+        gamma = std::clamp(num_parameters - alpha * trace, 0.0, num_parameters);
+      }
     }
     x->swap(x_trial);
     if (!normal_equations(*x)) {
       monitor.Stop(StopReason::kNonFiniteCost,
                    "Jacobian not finite after a trainbr step; returning the last good iterate.");
       break;
+    }
+    if (!legacy) {
+      const double trace = solver.TraceOfDampedInverse(jt_j, beta, alpha);
+      if (std::isfinite(trace)) gamma = num_parameters - alpha * trace;
     }
     ssw = trial_ssw;
     update_hyperparameters();

@@ -102,7 +102,7 @@ MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm) {
     options.stopping.min_gradient = 1e-6;
     options.stopping.max_fail = 5 + 1;  // 2002: stop when numFail > 5
   }
-  // NNT 4's trainlm step with the plain sums.
+  // NNT 4's trainlm step with the plain sums and trainbr's gamma from the epoch's start.
   options.levenberg_marquardt.release = LevenbergMarquardtRelease::kLegacy;
   return options;
 }
@@ -207,6 +207,7 @@ TrainingSummary Minimize(DifferentiableFunction& f, const MinimizerOptions& opti
   br.mu_decrease = options.levenberg_marquardt.mu_decrease;
   br.mu_increase = options.levenberg_marquardt.mu_increase;
   br.mu_max = options.levenberg_marquardt.mu_max;
+  br.release = options.levenberg_marquardt.release;
   return MinimizeBayesianRegularization(*least_squares, br, stopping, x, hooks);
 }
 

@@ -556,11 +556,6 @@ TEST(MatlabParity, TrainlmCountsTheEpochInWhichMuPassesMuMax) {
 }
 
 TEST(MatlabParity, TrainbrFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainbr re-evaluates the Jacobian after the LM step and "
-         "takes gamma = N - alpha tr((beta J^T J + alpha I)^-1) with the J^T J of the new point; "
-         "libtrain uses the J^T J of the epoch's start (NNT 4 / 2008 trainbr); split at epoch 2: "
-         "perf 0.29333700821971537 vs MATLAB 0.29293149112982519";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBayesianRegularization),
                parity::TrainBr(fixture.reference, fixture.x0, kEpochs, true));
