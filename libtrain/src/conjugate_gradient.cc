@@ -1,6 +1,7 @@
 #include "propsense/train/conjugate_gradient.h"
 
 #include <cmath>
+#include <limits>
 
 #include "internal/evaluate.h"
 #include "internal/first_step.h"
@@ -37,120 +38,136 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
   double cost = 0.0;
   Vector gradient(n);
   Vector x_new(n), gradient_new(n);
-  Vector direction(n), gradient_change(n);
-  // Powell–Beale: the direction searched at the last restart t and the gradient change along it.
-  Vector restart_direction(n), restart_gradient_change(n);
-  bool have_restart_pair = false;
-  bool restart_pair_pending = false;
-  int epochs_since_restart = 0;
-  Vector next(n);
-  double previous_cost_change = 0.0;
+  // MATLAB R2012b traincgf/p/b (training-reference §2c): d_old is the unnormalised direction of
+  // the last update and g_old its gradient; the search runs along d = d_old / |d_old|.
+  Vector direction(n), previous_direction(n), previous_gradient(n), gradient_change(n);
+  double previous_gradient_squared = 0.0;
+  // traincgb (Powell 1977): the restart pair of epoch t: d_t, the gradient change dg_t along it
+  // and d_t . dg_t (1 while no pair, so Z2 = 0).
+  Vector restart_direction = Vector::Zero(n), restart_gradient_change = Vector::Zero(n);
+  double restart_curvature = 1.0;
+  int restart_epoch = 1;
+  LineSearchState search = LineSearchState::Start(line_search_options);
   bool running;
   if (hooks.resume != nullptr) {
     const TrainerState& state = *hooks.resume;
     running = monitor.Resume(state, x);
     cost = state.Scalar("cost");
     gradient = state.VectorOf("gradient", n);
-    direction = state.VectorOf("direction", n);
-    previous_cost_change = state.Scalar("previous_cost_change");  // the first trial step
+    previous_direction = state.VectorOf("previous_direction", n);
+    previous_gradient = state.VectorOf("previous_gradient", n);
+    previous_gradient_squared = state.Scalar("previous_gradient_squared", 0.0,
+                                             std::numeric_limits<double>::max());
+    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
+    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
+    search.cost_change = state.Scalar("search_cost_change");
+    search.previous_cost = state.Scalar("search_previous_cost");
     if (powell_beale) {
       restart_direction = state.VectorOf("restart_direction", n);
       restart_gradient_change = state.VectorOf("restart_gradient_change", n);
-      have_restart_pair = state.Scalar("have_restart_pair") != 0.0;
-      restart_pair_pending = state.Scalar("restart_pair_pending") != 0.0;
-      epochs_since_restart =
-          static_cast<int>(state.Scalar("epochs_since_restart", 0.0, static_cast<double>(n)));
+      restart_curvature = state.Scalar("restart_curvature");
+      restart_epoch = static_cast<int>(state.Scalar("restart_epoch", -1.0, 1e9));
     }
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient);
-    direction = -gradient;
-    if (powell_beale) {  // the starting steepest-descent direction is the first restart
-      restart_direction = direction / direction.norm();
-      restart_pair_pending = true;
-    }
   }
   monitor.SetStateWriter([&](TrainerState* state) {
     state->scalars["cost"] = cost;
     state->vectors["gradient"] = gradient;
-    state->vectors["direction"] = direction;
-    state->scalars["previous_cost_change"] = previous_cost_change;
+    state->vectors["previous_direction"] = previous_direction;
+    state->vectors["previous_gradient"] = previous_gradient;
+    state->scalars["previous_gradient_squared"] = previous_gradient_squared;
+    state->scalars["search_delta"] = search.delta;
+    state->scalars["search_tolerance"] = search.tolerance;
+    state->scalars["search_cost_change"] = search.cost_change;
+    state->scalars["search_previous_cost"] = search.previous_cost;
     if (powell_beale) {
       state->vectors["restart_direction"] = restart_direction;
-      // Only meaningful once a restart pair exists; zero-filled before, so the file stays finite.
-      state->vectors["restart_gradient_change"] =
-          have_restart_pair ? restart_gradient_change : Vector(Vector::Zero(n));
-      state->scalars["have_restart_pair"] = have_restart_pair ? 1.0 : 0.0;
-      state->scalars["restart_pair_pending"] = restart_pair_pending ? 1.0 : 0.0;
-      state->scalars["epochs_since_restart"] = epochs_since_restart;
+      state->vectors["restart_gradient_change"] = restart_gradient_change;
+      state->scalars["restart_curvature"] = restart_curvature;
+      state->scalars["restart_epoch"] = restart_epoch;
     }
   });
+  // Steepest descent, normalised (MATLAB: -g / |g|, or -g when g = 0).
+  const auto steepest_descent = [&](double gradient_norm) {
+    if (gradient_norm == 0.0) {
+      direction = -gradient;
+    } else {
+      direction = -gradient / gradient_norm;
+    }
+  };
   while (running) {
-    if (powell_beale) direction /= direction.norm();  // traincgb normalises (ref §2c)
-    const LineSearchResult found = internal::SearchAlongDirection(
-        line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,
-        /*quasi_newton=*/false, monitor, &x_new, &gradient_new);
+    const int epoch = monitor.epoch();  // MATLAB's 0-based epoch counter
+    const double gradient_norm = gradient.norm();
+    if (epoch == 0) {
+      search.Restart(cost);  // ch_perf = perf: the first trial is max(delta, 2 perf / |g|)
+      previous_gradient_squared = gradient.squaredNorm();
+      previous_direction = -gradient;
+      previous_gradient = gradient;
+      restart_direction.setZero();
+      restart_gradient_change.setZero();
+      restart_curvature = 1.0;
+      restart_epoch = 1;
+      steepest_descent(gradient_norm);
+    } else {
+      search.Advance(cost);
+      const double gradient_squared = gradient.squaredNorm();
+      gradient_change = gradient - previous_gradient;
+      if (powell_beale) {
+        // Powell (1977) restart test: |g_old . g| >= 0.2 |g|^2, or N epochs since the last.
+        if (std::abs(previous_gradient.dot(gradient)) >= 0.2 * gradient_squared ||
+            epoch - restart_epoch >= n) {
+          restart_epoch = epoch - 1;
+          restart_gradient_change = gradient_change;
+          restart_direction = previous_direction;
+          restart_curvature = restart_direction.dot(restart_gradient_change);
+        }
+        // Beale (1972) three-term direction -g + Z1 d_old + Z2 d_t; Z2 = 0 right after a
+        // restart and while there is no pair.
+        const double z2 = (epoch == restart_epoch + 1 || restart_curvature == 0.0)
+                              ? 0.0
+                              : gradient.dot(restart_gradient_change) / restart_curvature;
+        const double denominator = previous_direction.dot(gradient_change);
+        const double z1 = denominator == 0.0 ? 0.0 : gradient.dot(gradient_change) / denominator;
+        direction = -gradient + z1 * previous_direction + z2 * restart_direction;
+      } else {
+        double z = 0.0;  // restart every N epochs (rem(epoch, N) == 0)
+        if (epoch % n != 0 && previous_gradient_squared != 0.0) {
+          z = update == ConjugateGradientUpdate::kFletcherReeves
+                  ? gradient_squared / previous_gradient_squared  // Fletcher & Reeves (1964)
+                  : gradient_change.dot(gradient) /
+                        previous_gradient_squared;  // Polak & Ribiere (1969)
+        }
+        direction = -gradient + z * previous_direction;
+      }
+      previous_gradient = gradient;
+      previous_direction = direction;
+      previous_gradient_squared = gradient_squared;
+      const double direction_norm = direction.norm();
+      if (direction_norm != 0.0) direction /= direction_norm;
+      // Not a sufficient descent direction (g . d >= -0.001 |g|, d of unit length), or not
+      // finite: steepest descent, and traincgb starts without a restart pair.
+      if (!direction.allFinite() || !(gradient.dot(direction) < -0.001 * gradient_norm)) {
+        steepest_descent(gradient_norm);
+        previous_direction = -gradient;
+        if (powell_beale) {
+          restart_epoch = epoch;
+          restart_gradient_change.setZero();
+          restart_direction.setZero();
+          restart_curvature = 1.0;
+        }
+      }
+    }
+    const LineSearchResult found = internal::SearchAlongDirectionMatlab(
+        line_search, line_search_options, f, *x, direction, cost, gradient, &search, monitor,
+        &x_new, &gradient_new);
     if (found.step == 0.0) break;  // no lower finite cost along the direction; monitor stopped
-    previous_cost_change = found.cost - cost;
-    gradient_change = gradient_new - gradient;
-    const double old_gradient_squared = gradient.squaredNorm();
-    const double gradient_product = gradient.dot(gradient_new);
     x->swap(x_new);
     gradient.swap(gradient_new);
     cost = found.cost;
-    ++epochs_since_restart;
-    if (restart_pair_pending) {
-      restart_gradient_change = gradient_change;  // g_{t+1} - g_t along d_t
-      restart_pair_pending = false;
-      have_restart_pair = true;
-    }
-    const int epoch = monitor.epoch() + 1;
-    const double gradient_squared = gradient.squaredNorm();
-    if (!powell_beale) {
-      if (epoch % n == 0) {
-        direction = -gradient;  // restart every n epochs
-      } else {
-        const double z =
-            update == ConjugateGradientUpdate::kFletcherReeves
-                ? gradient_squared / old_gradient_squared  // Fletcher & Reeves (1964)
-                : gradient.dot(gradient_change) / old_gradient_squared;  // Polak & Ribiere (1969)
-        direction = -gradient + z * direction;
-      }
-      if (gradient.dot(direction) >= 0.0) direction = -gradient;
-    } else {
-      // Powell (1977) restart test: |g_{k-1}^T g_k| >= 0.2 |g_k|^2, or n epochs since restart.
-      const bool restart =
-          std::abs(gradient_product) >= 0.2 * gradient_squared || epochs_since_restart >= n;
-      const double z1 = gradient.dot(gradient_change) / direction.dot(gradient_change);
-      if (restart) {
-        // New restart direction d_t = -g + Z1 d_{k-1}; its gradient change arrives next epoch.
-        direction = -gradient + z1 * direction;
-        restart_direction = direction / direction.norm();
-        restart_pair_pending = true;
-        have_restart_pair = false;
-        epochs_since_restart = 0;
-      } else {
-        // Beale (1972) three-term direction: -g + Z1 d_{k-1} + Z2 d_t.
-        next = -gradient + z1 * direction;
-        if (have_restart_pair) {
-          const double z2 = gradient.dot(restart_gradient_change) /
-                            restart_direction.dot(restart_gradient_change);
-          if (std::isfinite(z2)) next += z2 * restart_direction;
-        }
-        direction.swap(next);
-      }
-      // Not sufficiently downhill: steepest descent, and the next epoch restarts.
-      if (!direction.allFinite() ||
-          gradient.dot(direction) >= -0.001 * std::sqrt(gradient_squared) * direction.norm()) {
-        direction = -gradient;
-        restart_direction = direction;
-        restart_pair_pending = true;
-        have_restart_pair = false;
-        epochs_since_restart = 0;
-      }
-    }
     EpochValues values;
     values.step = found.step;
-    running = monitor.EndEpoch(*x, cost, std::sqrt(gradient_squared), values);
+    running = monitor.EndEpoch(*x, cost, gradient.norm(), values);
   }
   return monitor.Finish(x);
 }

@@ -101,6 +101,8 @@ MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm) {
     options.stopping.max_epochs = 100;
     options.stopping.min_gradient = 1e-6;
     options.stopping.max_fail = 5 + 1;  // 2002: stop when numFail > 5
+    // NNT 4's srchcha: no abs() on the first-step estimate, tol only ever decreased.
+    options.line_search_options.matlab_release = LineSearchOptions::MatlabRelease::kNnt4;
   }
   // NNT 4's trainlm step with the plain sums and trainbr's gamma from the epoch's start.
   options.levenberg_marquardt.release = LevenbergMarquardtRelease::kLegacy;

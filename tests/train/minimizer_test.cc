@@ -73,12 +73,18 @@ TEST(Algorithm, DefaultsFollowTheMatlabTable) {
   EXPECT_FALSE(DefaultLineSearch(Algorithm::kScaledConjugateGradient).has_value());
 }
 
-TEST(MinimizerOptions, Legacy2002PresetChangesOnlyTheConjugateGradientFamily) {
+TEST(MinimizerOptions, Legacy2002PresetChangesTheCgFamilyAndTheLevenbergMarquardtForm) {
   const MinimizerOptions cgp = MatlabLegacy2002Options(Algorithm::kConjugateGradientPolakRibiere);
   EXPECT_EQ(cgp.algorithm, Algorithm::kConjugateGradientPolakRibiere);
   EXPECT_EQ(cgp.stopping.max_epochs, 100);
   EXPECT_EQ(cgp.stopping.min_gradient, 1e-6);
   EXPECT_EQ(cgp.stopping.max_fail, 6);
+  EXPECT_EQ(cgp.line_search_options.matlab_release, LineSearchOptions::MatlabRelease::kNnt4);
+  EXPECT_EQ(MinimizerOptions{}.line_search_options.matlab_release,
+            LineSearchOptions::MatlabRelease::kR2012b);
+  EXPECT_EQ(MatlabLegacy2002Options(Algorithm::kLevenbergMarquardt).levenberg_marquardt.release,
+            LevenbergMarquardtRelease::kLegacy);
+  EXPECT_EQ(MinimizerOptions{}.levenberg_marquardt.release, LevenbergMarquardtRelease::kR2012b);
   const MinimizerOptions scg = MatlabLegacy2002Options(Algorithm::kScaledConjugateGradient);
   EXPECT_EQ(scg.stopping.max_epochs, 1000);
   EXPECT_FALSE(scg.stopping.min_gradient.has_value());

@@ -276,15 +276,6 @@ TEST(MatlabParity, TrainscgFirstEpochs) {
 // --- conjugate gradient with srchcha (the CG default) --------------------------------------------
 
 TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
-         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
-         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
-         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
-         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
-         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientFletcherReeves),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -292,15 +283,6 @@ TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
 }
 
 TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
-         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
-         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
-         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
-         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
-         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPolakRibiere),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -308,13 +290,6 @@ TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
 }
 
 TEST(MatlabParity, TraincgbSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState and call SearchAlongDirectionMatlab (see traincgf); besides, with the "
-         "first direction taken as the restart pair, its epoch-1 direction -g + Z1 d + Z2 d_t "
-         "counts d_0 twice where MATLAB's Z2 is 0 until a Powell restart sets t; split at epoch 1: "
-         "perf 0.24302728424987358 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPowellBeale),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -330,13 +305,6 @@ MinimizerOptions CgpWith(LineSearchType type) {
 }
 
 TEST(MatlabParity, SrchgolUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kGoldenSection (first trial max(delta, |2 "
-         "ch_perf/dperf|), the -tol d probe, carried delta and tol are in the search), plus the "
-         "traincgp direction departures; split at epoch 1: perf 0.21722880981364301 vs MATLAB "
-         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kGoldenSection),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -344,12 +312,6 @@ TEST(MatlabParity, SrchgolUnderTraincgp) {
 }
 
 TEST(MatlabParity, SrchbreUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kBrent (MATLAB's Brent variant and "
-         "carried delta and tol are in the search), plus the traincgp direction departures; split "
-         "at epoch 1: perf 0.21722877391112849 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBrent),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -357,13 +319,6 @@ TEST(MatlabParity, SrchbreUnderTraincgp) {
 }
 
 TEST(MatlabParity, SrchbacUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kBacktracking (first trial max(1, |2 "
-         "ch_perf/dperf|) is in the search; today the CG first step 0.01 is passed), plus the "
-         "traincgp direction departures; split at epoch 1: perf 0.22353627156833494 vs MATLAB "
-         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBacktracking),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -373,13 +328,6 @@ TEST(MatlabParity, SrchbacUnderTraincgp) {
 // The 2002 preset: NNT 4's traincgf with its srchcha (no abs() on the first-step estimate, no
 // minimum-step guard, tol only ever decreased).
 TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState and "
-         "line_search_options.matlab_release = kNnt4: no abs() on -2 ch_perf/dperf, tol only "
-         "decreased; MatlabParityLineSearch reproduces this trajectory with it); needs the 2002 "
-         "preset (minimizer.cc) to set matlab_release = kNnt4 and conjugate_gradient.cc to carry "
-         "the state as for traincgf (normalised d, restart when g.d/|d| >= -0.001|g|); split at "
-         "epoch 1: perf 0.22353627156833494 vs NNT 4 0.21733552021801053";
   const Fixture fixture = Small();
   MinimizerOptions options = MatlabLegacy2002Options(Algorithm::kConjugateGradientFletcherReeves);
   options.stopping.min_gradient = 0.0;
@@ -573,11 +521,6 @@ TEST(MatlabParity, TrainbrLegacy2002PresetKeepsTheStartJacobian) {
 // --- a second shape, for the trainers whose restart period (N = 13) then lies beyond 10 epochs ---
 
 TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: the trainscg restart phase (rem(epoch, N) == 0, 0-based) and "
-         "the traincgp departures above (its line search is ready: LineSearch with "
-         "LineSearchState; needs conjugate_gradient.cc to carry the state), on a 2-3-1 network; "
-         "trainscg splits at epoch 2: perf 0.14172325746820671 vs MATLAB 0.14383794060627564";
   const Fixture fixture(2, 3);
   ExpectParity(fixture, Options(Algorithm::kScaledConjugateGradient),
                parity::TrainScg(fixture.reference, fixture.x0, kEpochs));

@@ -12,11 +12,14 @@ enum class ConjugateGradientUpdate { kFletcherReeves, kPolakRibiere, kPowellBeal
 // MATLAB default min_grad of traincgf/p/b (and trainoss).
 inline constexpr double kConjugateGradientMinGradient = 1e-10;
 
-// Each epoch: one line search along the current direction (first trial step the larger of
-// delta and Fletcher's estimate 2 |dE_prev| / |E'(0)|), then the next direction. Restart to
-// steepest descent every n epochs (n = number of parameters) or when the direction is not a
-// descent direction; traincgb also restarts when |g_prev . g| >= 0.2 |g|^2 and normalises the
-// direction (training-reference §2c). A zero step stops the run with kMinStep.
+// MATLAB R2012b traincgf/p/b (training-reference §2c). Each epoch: the next direction from the
+// unnormalised previous one, normalised to unit length, then one MATLAB line search along it
+// with the carried LineSearchState (first trial max(delta, |2 ch_perf / E'(0)|), ch_perf = E at
+// epoch 0 and the last epoch's cost change after). traincgf/p restart to steepest descent when
+// rem(epoch, N) == 0 (N = number of parameters); traincgb restarts Powell's pair when
+// |g_prev . g| >= 0.2 |g|^2 or N epochs after the last; all restart when g . d >= -0.001 |g|.
+// line_search_options.matlab_release = kNnt4 gives NNT 4's srchcha. A zero step stops the run
+// with kMinStep.
 TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
                                           ConjugateGradientUpdate update,
                                           LineSearchType line_search,

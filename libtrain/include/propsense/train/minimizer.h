@@ -72,9 +72,10 @@ struct MinimizerOptions {
 // Defaults of MATLAB's 2002 toolbox (NNT 4) for reproducing papers of that era
 // (training-reference §2a notes): the CG family (traincgf/p/b) used epochs 100, max_fail 5 and
 // min_grad 1e-6, and stopped at numFail > max_fail, one epoch later than today's
-// val_fail >= max_fail; the preset therefore sets max_fail = 6 to give the 2002 stopping epoch.
-// trainlm and trainbr get LevenbergMarquardtRelease::kLegacy (the plain-sum step, gamma from
-// the epoch's start). Other algorithms get today's defaults.
+// val_fail >= max_fail; the preset therefore sets max_fail = 6 to give the 2002 stopping epoch,
+// and NNT 4's srchcha (line_search_options.matlab_release = kNnt4). trainlm and trainbr get
+// LevenbergMarquardtRelease::kLegacy (the plain-sum step, gamma from the epoch's start). Other
+// algorithms get today's defaults.
 MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm);
 
 // Minimises f from *x (updated in place to the returned solution: the best-validation iterate
