@@ -1,12 +1,33 @@
 #include "propsense/train/bfgs.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include "internal/evaluate.h"
 #include "internal/first_step.h"
 #include "propsense/train/epoch_monitor.h"
 
 namespace propsense::train {
+namespace internal {
+namespace {
+
+// rank(H) with MATLAB's default tolerance max(size(H)) eps(max singular value).
+Eigen::Index MatlabRank(const Matrix& h) {
+  const Vector singular = Eigen::BDCSVD<Matrix>(h).singularValues();
+  if (singular.size() == 0) return 0;
+  const double largest = singular[0];
+  const double tolerance = static_cast<double>(std::max(h.rows(), h.cols())) *
+                           (std::nextafter(largest, std::numeric_limits<double>::infinity()) -
+                            largest);
+  return (singular.array() > tolerance).count();
+}
+
+}  // namespace
+}  // namespace internal
 
 TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_search,
                              const LineSearchOptions& line_search_options,
@@ -22,53 +43,88 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
   double cost = 0.0;
   Vector gradient(n);
   Vector x_new(n), gradient_new(n);
-  Vector s(n), y(n), hy(n), direction(n);
-  Matrix inverse_hessian = Matrix::Identity(n, n);
-  double previous_cost_change = 0.0;
+  Vector previous_gradient(n), gradient_change(n), step = Vector::Zero(n), direction(n);
+  // MATLAB R2012b trainbfg keeps the Hessian approximation H itself (Gill, Murray & Wright 1981
+  // p. 119) and solves H d = -g each epoch.
+  Matrix hessian = Matrix::Identity(n, n), hessian_before(n, n);
+  LineSearchState search = LineSearchState::Start(line_search_options);
+  bool restart = true;  // MATLAB: the first epoch, and after a step a <= tol
+  int zero_steps = 0;   // consecutive a = 0
   bool running;
   if (hooks.resume != nullptr) {
     const TrainerState& state = *hooks.resume;
     running = monitor.Resume(state, x);
     cost = state.Scalar("cost");
     gradient = state.VectorOf("gradient", n);
+    previous_gradient = state.VectorOf("previous_gradient", n);
     direction = state.VectorOf("direction", n);
-    inverse_hessian = state.MatrixOf("inverse_hessian", n, n);
-    previous_cost_change = state.Scalar("previous_cost_change");
+    step = state.VectorOf("step", n);
+    hessian = state.MatrixOf("hessian", n, n);
+    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
+    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
+    search.cost_change = state.Scalar("search_cost_change");
+    search.previous_cost = state.Scalar("search_previous_cost");
+    restart = state.Scalar("restart") != 0.0;
+    zero_steps = static_cast<int>(state.Scalar("zero_steps", 0.0, 2.0));
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient);
-    direction = -gradient;
   }
   monitor.SetStateWriter([&](TrainerState* state) {
     state->scalars["cost"] = cost;
     state->vectors["gradient"] = gradient;
+    state->vectors["previous_gradient"] = previous_gradient;
     state->vectors["direction"] = direction;
-    state->matrices["inverse_hessian"] = inverse_hessian;
-    state->scalars["previous_cost_change"] = previous_cost_change;
+    state->vectors["step"] = step;
+    state->matrices["hessian"] = hessian;
+    state->scalars["search_delta"] = search.delta;
+    state->scalars["search_tolerance"] = search.tolerance;
+    state->scalars["search_cost_change"] = search.cost_change;
+    state->scalars["search_previous_cost"] = search.previous_cost;
+    state->scalars["restart"] = restart ? 1.0 : 0.0;
+    state->scalars["zero_steps"] = zero_steps;
   });
   while (running) {
-    const LineSearchResult found = internal::SearchAlongDirection(
-        line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,
-        /*quasi_newton=*/true, monitor, &x_new, &gradient_new);
-    if (found.step == 0.0) break;  // no lower finite cost along the direction; monitor stopped
-    previous_cost_change = found.cost - cost;
-    s = x_new - *x;
-    y = gradient_new - gradient;
-    x->swap(x_new);
-    gradient.swap(gradient_new);
-    cost = found.cost;
-    const double sy = s.dot(y);
-    if (sy > 1e-12 * s.norm() * y.norm()) {
-      // BFGS update of the inverse Hessian (Dennis & Schnabel 1983 ch. 9, inverse form):
-      // H+ = H + ((s^T y + y^T H y) / (s^T y)^2) s s^T - (H y s^T + s y^T H) / s^T y.
-      hy.noalias() = inverse_hessian * y;
-      const double yhy = y.dot(hy);
-      inverse_hessian.noalias() += ((sy + yhy) / (sy * sy)) * (s * s.transpose());
-      inverse_hessian.noalias() -= (hy * s.transpose() + s * hy.transpose()) / sy;
-    }
-    direction.noalias() = -inverse_hessian * gradient;
-    if (!(gradient.dot(direction) < 0.0) || !direction.allFinite()) {
-      inverse_hessian.setIdentity();  // not downhill: restart from steepest descent
+    if (restart) {
+      search.Restart(cost);  // ch_perf = perf
+      previous_gradient = gradient;
+      hessian.setIdentity();
       direction = -gradient;
+    } else {
+      search.Advance(cost);
+      gradient_change = gradient - previous_gradient;
+      hessian_before = hessian;
+      // BFGS update of H (Gill, Murray & Wright 1981 p. 119, with H s = -a g_old):
+      // H += g_old g_old^T / (g_old^T d) + y y^T / (y^T s); MATLAB adds each term only when its
+      // denominator is non-zero and keeps H when the result has a NaN or is rank deficient.
+      const double den1 = previous_gradient.dot(direction);
+      const double den2 = gradient_change.dot(step);
+      if (den1 != 0.0) hessian.noalias() += previous_gradient * previous_gradient.transpose() / den1;
+      if (den2 != 0.0) hessian.noalias() += gradient_change * gradient_change.transpose() / den2;
+      if (hessian.hasNaN() || internal::MatlabRank(hessian) != n) hessian = hessian_before;
+      direction = -hessian.partialPivLu().solve(gradient);
+      if (!(gradient.dot(direction) <= 0.0)) {  // MATLAB: g . d > 0 resets to I and -g
+        hessian.setIdentity();
+        direction = -gradient;
+      }
+      previous_gradient = gradient;
+    }
+    const LineSearchResult found = internal::SearchAlongDirectionMatlab(
+        line_search, line_search_options, f, *x, direction, cost, gradient, &search, monitor,
+        &x_new, &gradient_new, /*stop_on_zero_step=*/false);
+    if (monitor.stopped()) break;  // only non-finite costs along the direction
+    // A step a <= tol restarts from H = I (MATLAB). A second zero step in a row repeats the
+    // same restarted search from the same state, so MATLAB would only repeat the epoch: stop.
+    zero_steps = found.step == 0.0 ? zero_steps + 1 : 0;
+    if (zero_steps >= 2) {
+      monitor.Stop(StopReason::kMinStep);
+      break;
+    }
+    restart = found.step <= search.tolerance;
+    step = found.step * direction;  // MATLAB's dX = a d
+    if (found.step != 0.0) {
+      x->swap(x_new);
+      gradient.swap(gradient_new);
+      cost = found.cost;
     }
     EpochValues values;
     values.step = found.step;

@@ -35,7 +35,13 @@ TEST(Bfgs, ReachesTheQuadraticRosenbrockAndWoodMinima) {
     Vector x{{-3.0, -1.0, -3.0, -1.0}};
     const TrainingSummary summary =
         MinimizeBfgs(f, LineSearchType::kBacktracking, LineSearchOptions{}, stopping, &x);
-    EXPECT_EQ(summary.stop_reason, StopReason::kMinGradient) << summary.BriefReport();
+    // MATLAB R2012b trainbfg: srchbac finds no lower cost near the minimum (a = 0), the restart
+    // from H = I finds none either, and the run ends there (kMinStep) with |g| just above
+    // min_grad.
+    EXPECT_TRUE(summary.stop_reason == StopReason::kMinGradient ||
+                summary.stop_reason == StopReason::kMinStep)
+        << summary.BriefReport();
+    EXPECT_LT(summary.final_cost, 1e-12) << summary.BriefReport();
     EXPECT_LT((x - Vector::Ones(4)).norm(), 1e-5);
   }
 }

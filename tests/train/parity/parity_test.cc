@@ -424,16 +424,6 @@ TEST(MatlabParityLineSearch, LibtrainSearchesGiveTheReferenceTrainersTrajectorie
 // --- quasi-Newton with srchbac (their default) ---------------------------------------------------
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs bfgs.cc to carry a LineSearchState "
-         "(Start; Restart(perf) at epoch 0 and whenever the last step a <= state.tolerance, which "
-         "also resets H = I and d = -g; Advance(perf) otherwise) and call "
-         "SearchAlongDirectionMatlab with kBacktracking and stop_on_zero_step = false; today "
-         "quasi-Newton searches always start at 1 (equal at epoch 0 here, where 2 perf/|g|^2 = "
-         "0.30 < 1); MATLAB also adds each H term only when its denominator is non-zero and keeps "
-         "H when rank deficient, where libtrain skips the inverse update when s.y <= 1e-12 |s||y|; "
-         "split at epoch 2: perf 0.36913662730144192 vs MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBfgs),
                parity::TrainBfg(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
