@@ -1,6 +1,7 @@
 #include "propsense/train/one_step_secant.h"
 
 #include <cmath>
+#include <limits>
 
 #include "internal/evaluate.h"
 #include "internal/first_step.h"
@@ -24,7 +25,7 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
   Vector x_new(n), gradient_new(n);
   Vector s(n), y(n);
   Vector direction(n);
-  double previous_cost_change = 0.0;
+  LineSearchState search = LineSearchState::Start(line_search_options);
   bool running;
   if (hooks.resume != nullptr) {
     const TrainerState& state = *hooks.resume;
@@ -32,7 +33,10 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
     cost = state.Scalar("cost");
     gradient = state.VectorOf("gradient", n);
     direction = state.VectorOf("direction", n);
-    previous_cost_change = state.Scalar("previous_cost_change");
+    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
+    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
+    search.cost_change = state.Scalar("search_cost_change");
+    search.previous_cost = state.Scalar("search_previous_cost");
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient);
     direction = -gradient;
@@ -41,32 +45,40 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
     state->scalars["cost"] = cost;
     state->vectors["gradient"] = gradient;
     state->vectors["direction"] = direction;
-    state->scalars["previous_cost_change"] = previous_cost_change;
+    state->scalars["search_delta"] = search.delta;
+    state->scalars["search_tolerance"] = search.tolerance;
+    state->scalars["search_cost_change"] = search.cost_change;
+    state->scalars["search_previous_cost"] = search.previous_cost;
   });
   while (running) {
-    const LineSearchResult found = internal::SearchAlongDirection(
-        line_search, line_search_options, f, *x, direction, cost, gradient, previous_cost_change,
-        /*quasi_newton=*/true, monitor, &x_new, &gradient_new);
+    // MATLAB R2012b trainoss: ch_perf = perf at epoch 0, the last cost change after.
+    if (monitor.epoch() == 0) {
+      search.Restart(cost);
+    } else {
+      search.Advance(cost);
+    }
+    const LineSearchResult found = internal::SearchAlongDirectionMatlab(
+        line_search, line_search_options, f, *x, direction, cost, gradient, &search, monitor,
+        &x_new, &gradient_new);
     if (found.step == 0.0) break;  // no lower finite cost along the direction; monitor stopped
-    previous_cost_change = found.cost - cost;
-    s = x_new - *x;
+    s = found.step * direction;  // MATLAB's dX = a d
     y = gradient_new - gradient;
     x->swap(x_new);
     gradient.swap(gradient_new);
     cost = found.cost;
-    const int epoch = monitor.epoch() + 1;
+    const int epoch = monitor.epoch() + 1;  // the epoch this direction is for
     const double sy = s.dot(y);
-    if (epoch % n == 0 || !(sy > 0.0)) {
+    if (epoch % n == 0 || sy == 0.0) {
       direction = -gradient;
     } else {
       // Battiti (1992) one-step secant: d = -g + A s + B y,
       // A = -(1 + y^T y / s^T y) s^T g / s^T y + y^T g / s^T y,  B = s^T g / s^T y.
-      const double sg = s.dot(gradient);
-      const double a = -(1.0 + y.squaredNorm() / sy) * sg / sy + y.dot(gradient) / sy;
-      const double b = sg / sy;
+      const double b = s.dot(gradient) / sy;
+      const double a = -(1.0 + y.dot(y) / sy) * b + y.dot(gradient) / sy;
       direction = -gradient + a * s + b * y;
     }
-    if (!(gradient.dot(direction) < 0.0)) direction = -gradient;
+    // MATLAB restarts when g . d > 0 (also here when the direction is not finite).
+    if (!(gradient.dot(direction) <= 0.0)) direction = -gradient;
     EpochValues values;
     values.step = found.step;
     running = monitor.EndEpoch(*x, cost, gradient.norm(), values);

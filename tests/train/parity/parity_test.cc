@@ -1,9 +1,10 @@
 // MATLAB parity, epoch by epoch (issue 13 part 2): every trainer's first epochs on a small
 // tansig/purelin network from fixed weights, against the plain reference of the published
 // algorithms in matlab_reference.h (not libtrain's code). Performance to 1e-10 relative, weights
-// to 1e-9 relative to their size. A test whose trainer departs from the MATLAB release it claims
-// (R2012b and later, minimizer.h's defaults) starts with GTEST_SKIP naming the departure, so the
-// suite stays green until the trainer is fixed; the reference stays the truth.
+// to 1e-9 relative to their size. libtrain's defaults follow R2012b and later (minimizer.h);
+// MatlabLegacy2002Options keeps the 2002 forms the Legacy2002 tests pin. A trainer found to depart
+// gets its test skipped with GTEST_SKIP naming the departure until it is fixed; the reference
+// stays the truth.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -430,13 +431,6 @@ TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
 }
 
 TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs one_step_secant.cc to carry a "
-         "LineSearchState (Restart at epoch 0, Advance after) and call SearchAlongDirectionMatlab "
-         "with kBacktracking (today: first trial always 1); also MATLAB restarts on s.y == 0 and "
-         "on g.d > 0 (libtrain: s.y <= 0, g.d >= 0); split at epoch 2: perf 0.36913662730144281 vs "
-         "MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kOneStepSecant),
                parity::TrainOss(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));

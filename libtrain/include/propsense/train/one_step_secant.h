@@ -9,9 +9,10 @@ namespace propsense::train {
 
 inline constexpr double kOneStepSecantMinGradient = 1e-10;
 
-// Each epoch: one line search (first trial step 1) along d = -g + A s + B y (Battiti 1992
-// one-step secant, s = last step, y = change of gradient); restart to -g every n epochs or when d is not
-// a descent direction. A zero step stops the run with kMinStep.
+// Each epoch: one MATLAB line search with the carried LineSearchState (ch_perf = E at epoch 0)
+// along d = -g + A s + B y (Battiti 1992 one-step secant, s = last step a d, y = change of
+// gradient); restart to -g when rem(epoch, N) == 0, s.y == 0 or g . d > 0 (MATLAB R2012b). A
+// zero step stops the run with kMinStep.
 TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType line_search,
                                       const LineSearchOptions& line_search_options,
                                       const StoppingCriteria& stopping, Vector* x,
