@@ -73,12 +73,18 @@ TEST(Algorithm, DefaultsFollowTheMatlabTable) {
   EXPECT_FALSE(DefaultLineSearch(Algorithm::kScaledConjugateGradient).has_value());
 }
 
-TEST(MinimizerOptions, Legacy2002PresetChangesOnlyTheConjugateGradientFamily) {
+TEST(MinimizerOptions, Legacy2002PresetChangesTheCgFamilyAndTheLevenbergMarquardtForm) {
   const MinimizerOptions cgp = MatlabLegacy2002Options(Algorithm::kConjugateGradientPolakRibiere);
   EXPECT_EQ(cgp.algorithm, Algorithm::kConjugateGradientPolakRibiere);
   EXPECT_EQ(cgp.stopping.max_epochs, 100);
   EXPECT_EQ(cgp.stopping.min_gradient, 1e-6);
   EXPECT_EQ(cgp.stopping.max_fail, 6);
+  EXPECT_EQ(cgp.line_search_options.matlab_release, LineSearchOptions::MatlabRelease::kNnt4);
+  EXPECT_EQ(MinimizerOptions{}.line_search_options.matlab_release,
+            LineSearchOptions::MatlabRelease::kR2012b);
+  EXPECT_EQ(MatlabLegacy2002Options(Algorithm::kLevenbergMarquardt).levenberg_marquardt.release,
+            LevenbergMarquardtRelease::kLegacy);
+  EXPECT_EQ(MinimizerOptions{}.levenberg_marquardt.release, LevenbergMarquardtRelease::kR2012b);
   const MinimizerOptions scg = MatlabLegacy2002Options(Algorithm::kScaledConjugateGradient);
   EXPECT_EQ(scg.stopping.max_epochs, 1000);
   EXPECT_FALSE(scg.stopping.min_gradient.has_value());
@@ -280,6 +286,9 @@ TEST_P(EveryAlgorithm, StopsAtMaxEpochs) {
   Vector x = WoodResiduals::Start();
   MinimizerOptions options = OptionsFor(GetParam());
   options.stopping.max_epochs = 4;
+  // traingdm's first step is the full -lr g (MATLAB R2012b), and the momentum carries it on:
+  // at lr = 1e-3 Wood's cost rises over four epochs (3199 -> 4904); 1e-4 lowers it.
+  options.gradient_descent.learning_rate = 1e-4;
   const TrainingSummary summary = Minimize(f, options, &x);
   EXPECT_EQ(summary.stop_reason, StopReason::kMaxEpochs) << summary.BriefReport();
   EXPECT_EQ(summary.epochs, 4);

@@ -1,9 +1,10 @@
 // MATLAB parity, epoch by epoch (issue 13 part 2): every trainer's first epochs on a small
 // tansig/purelin network from fixed weights, against the plain reference of the published
 // algorithms in matlab_reference.h (not libtrain's code). Performance to 1e-10 relative, weights
-// to 1e-9 relative to their size. A test whose trainer departs from the MATLAB release it claims
-// (R2012b and later, minimizer.h's defaults) starts with GTEST_SKIP naming the departure, so the
-// suite stays green until the trainer is fixed; the reference stays the truth.
+// to 1e-9 relative to their size. libtrain's defaults follow R2012b and later (minimizer.h);
+// MatlabLegacy2002Options keeps the 2002 forms the Legacy2002 tests pin. A trainer found to depart
+// gets its test skipped with GTEST_SKIP naming the departure until it is fixed; the reference
+// stays the truth.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -205,10 +206,6 @@ TEST(MatlabParity, TraingdFirstEpochs) {
 }
 
 TEST(MatlabParity, TraingdmFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdm starts its momentum term at dX = -lr g(x0) "
-         "(first step -lr g), libtrain at dX = 0 (first step -(1 - mc) lr g); split at epoch "
-         "1: perf 2.0694568060701988 vs MATLAB 1.9461261590050092";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kGradientDescentMomentum),
                parity::TrainGdm(fixture.reference, fixture.x0, kEpochs));
@@ -237,22 +234,12 @@ TEST(MatlabParity, TraingdaWithRejectedEpochs) {
 }
 
 TEST(MatlabParity, TraingdxFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdx's step is dX = mc dX + (1 - mc) lr (-g) from dX "
-         "= -lr g(x0), reset to dX = -lr_new g after a rejected epoch; libtrain uses mc lr "
-         "(the documentation's formula), starts from dX = 0 and zeroes dX on rejection; split "
-         "at epoch 1: perf 1.9595855095123347 vs MATLAB 1.9461261590050092";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kGradientDescentAdaptiveMomentum),
                parity::TrainGdAdaptive(fixture.reference, fixture.x0, kEpochs, true));
 }
 
 TEST(MatlabParity, TraingdxWithRejectedEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: traingdx's (1 - mc) lr step from dX = -lr g(x0) and its "
-         "reset dX = -lr_new g after a rejection (libtrain: mc lr, from 0, zeroed); with lr = "
-         "2 the first three epochs are rejected by both; split at epoch 4 (first accepted "
-         "step): perf 1.2259866930197418 vs MATLAB 1.5677053209285134";
   const Fixture fixture = Small();
   parity::GdParams params;
   params.lr = 2.0;
@@ -270,11 +257,6 @@ TEST(MatlabParity, TraingdxWithRejectedEpochs) {
 // --- trainrp -------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainrpFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainrp takes gX_old = gX at epoch 0, so every step size "
-         "is already delta0 * delt_inc = 0.084 on the first step; libtrain starts from g_old = "
-         "0 (first step 0.07); split at epoch 1: perf 1.5669512011337519 vs MATLAB "
-         "1.4775064405959031";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kRprop),
                parity::TrainRp(fixture.reference, fixture.x0, kEpochs));
@@ -283,13 +265,6 @@ TEST(MatlabParity, TrainrpFirstEpochs) {
 // --- trainscg ------------------------------------------------------------------------------------
 
 TEST(MatlabParity, TrainscgFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainscg restarts (p = -g) after a successful step when "
-         "rem(epoch, N) == 0 for the 0-based epoch of that step (R2012b: rem(epoch, N) == 1, "
-         "1-based), i.e. right after the first successful step and every N after; libtrain "
-         "tests (epoch + 1) % N, one epoch out of phase (and step 8 does not skip |p|^2 == 0 "
-         "as MATLAB does); split at epoch 2: perf 0.155092813423644 vs MATLAB "
-         "0.18711430063281173";
   const Fixture fixture = Small();
   // Nine epochs: they include both restarts (after the steps of epochs 0 and 7, N = 7), and SCG's
   // curvature probe divides gradient rounding by sigma_k = sigma / |p|, so two correct
@@ -302,15 +277,6 @@ TEST(MatlabParity, TrainscgFirstEpochs) {
 // --- conjugate gradient with srchcha (the CG default) --------------------------------------------
 
 TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
-         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
-         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
-         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
-         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
-         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientFletcherReeves),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -318,15 +284,6 @@ TEST(MatlabParity, TraincgfSrchchaFirstEpochs) {
 }
 
 TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState (Start, then Restart(perf) at epoch 0 and Advance(perf) after) and call "
-         "SearchAlongDirectionMatlab along the unit direction d/|d| (the unnormalised d kept for "
-         "the next update), and to restart when g.d/|d| >= -0.001 |g|; today it searches the "
-         "unnormalised d from max(0.01, 2|dE_prev|/|E'(0)|) with dE_prev = 0 at epoch 0 (first "
-         "trial 0.01; MATLAB 2 perf/|g| = 1.1121), a fixed tol, its own srchcha, and restarts only "
-         "when g.d >= 0; split at epoch 1: perf 0.22353627156833494 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPolakRibiere),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -334,13 +291,6 @@ TEST(MatlabParity, TraincgpSrchchaFirstEpochs) {
 }
 
 TEST(MatlabParity, TraincgbSrchchaFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry a "
-         "LineSearchState and call SearchAlongDirectionMatlab (see traincgf); besides, with the "
-         "first direction taken as the restart pair, its epoch-1 direction -g + Z1 d + Z2 d_t "
-         "counts d_0 twice where MATLAB's Z2 is 0 until a Powell restart sets t; split at epoch 1: "
-         "perf 0.24302728424987358 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kConjugateGradientPowellBeale),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -356,13 +306,6 @@ MinimizerOptions CgpWith(LineSearchType type) {
 }
 
 TEST(MatlabParity, SrchgolUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kGoldenSection (first trial max(delta, |2 "
-         "ch_perf/dperf|), the -tol d probe, carried delta and tol are in the search), plus the "
-         "traincgp direction departures; split at epoch 1: perf 0.21722880981364301 vs MATLAB "
-         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kGoldenSection),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -370,12 +313,6 @@ TEST(MatlabParity, SrchgolUnderTraincgp) {
 }
 
 TEST(MatlabParity, SrchbreUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kBrent (MATLAB's Brent variant and "
-         "carried delta and tol are in the search), plus the traincgp direction departures; split "
-         "at epoch 1: perf 0.21722877391112849 vs MATLAB 0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBrent),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -383,13 +320,6 @@ TEST(MatlabParity, SrchbreUnderTraincgp) {
 }
 
 TEST(MatlabParity, SrchbacUnderTraincgp) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs conjugate_gradient.cc to carry the "
-         "state and call SearchAlongDirectionMatlab with kBacktracking (first trial max(1, |2 "
-         "ch_perf/dperf|) is in the search; today the CG first step 0.01 is passed), plus the "
-         "traincgp direction departures; split at epoch 1: perf 0.22353627156833494 vs MATLAB "
-         "0.21733552021801053";
   const Fixture fixture = Small();
   ExpectParity(fixture, CgpWith(LineSearchType::kBacktracking),
                parity::TrainCg(fixture.reference, fixture.x0, kEpochs,
@@ -399,13 +329,6 @@ TEST(MatlabParity, SrchbacUnderTraincgp) {
 // The 2002 preset: NNT 4's traincgf with its srchcha (no abs() on the first-step estimate, no
 // minimum-step guard, tol only ever decreased).
 TEST(MatlabParity, TraincgfLegacy2002PresetFollowsNnt4) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState and "
-         "line_search_options.matlab_release = kNnt4: no abs() on -2 ch_perf/dperf, tol only "
-         "decreased; MatlabParityLineSearch reproduces this trajectory with it); needs the 2002 "
-         "preset (minimizer.cc) to set matlab_release = kNnt4 and conjugate_gradient.cc to carry "
-         "the state as for traincgf (normalised d, restart when g.d/|d| >= -0.001|g|); split at "
-         "epoch 1: perf 0.22353627156833494 vs NNT 4 0.21733552021801053";
   const Fixture fixture = Small();
   MinimizerOptions options = MatlabLegacy2002Options(Algorithm::kConjugateGradientFletcherReeves);
   options.stopping.min_gradient = 0.0;
@@ -502,29 +425,12 @@ TEST(MatlabParityLineSearch, LibtrainSearchesGiveTheReferenceTrainersTrajectorie
 // --- quasi-Newton with srchbac (their default) ---------------------------------------------------
 
 TEST(MatlabParity, TrainbfgSrchbacFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs bfgs.cc to carry a LineSearchState "
-         "(Start; Restart(perf) at epoch 0 and whenever the last step a <= state.tolerance, which "
-         "also resets H = I and d = -g; Advance(perf) otherwise) and call "
-         "SearchAlongDirectionMatlab with kBacktracking and stop_on_zero_step = false; today "
-         "quasi-Newton searches always start at 1 (equal at epoch 0 here, where 2 perf/|g|^2 = "
-         "0.30 < 1); MATLAB also adds each H term only when its denominator is non-zero and keeps "
-         "H when rank deficient, where libtrain skips the inverse update when s.y <= 1e-12 |s||y|; "
-         "split at epoch 2: perf 0.36913662730144192 vs MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBfgs),
                parity::TrainBfg(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
 }
 
 TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
-  GTEST_SKIP()
-      << "line search ready (LineSearch with LineSearchState, R2012b; see MatlabParityLineSearch, "
-         "which reproduces this trajectory with it); needs one_step_secant.cc to carry a "
-         "LineSearchState (Restart at epoch 0, Advance after) and call SearchAlongDirectionMatlab "
-         "with kBacktracking (today: first trial always 1); also MATLAB restarts on s.y == 0 and "
-         "on g.d > 0 (libtrain: s.y <= 0, g.d >= 0); split at epoch 2: perf 0.36913662730144281 vs "
-         "MATLAB 0.23105313643909986";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kOneStepSecant),
                parity::TrainOss(fixture.reference, fixture.x0, kEpochs, parity::Search::kBac));
@@ -533,11 +439,6 @@ TEST(MatlabParity, TrainossSrchbacFirstEpochs) {
 // --- Levenberg-Marquardt and Bayesian regularisation ---------------------------------------------
 
 TEST(MatlabParity, TrainlmR2012bFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainlm forms jj = J^T J / m and je = J^T e / m for mse "
-         "(m = 8 error elements here), dX = -(jj + mu I) \\ je; libtrain solves with the plain "
-         "sums (the 2008 step), so mu acts on the sum; split at epoch 1: perf "
-         "1.7397971195388418 vs MATLAB 0.2517490542871067";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kLevenbergMarquardt),
                parity::TrainLm(fixture.reference, fixture.x0, kEpochs, true));
@@ -557,10 +458,6 @@ TEST(MatlabParity, TrainlmLegacy2002PresetKeepsTheSumStep) {
 // epoch's test mu >= mu_max. The case: a start where the first trial at mu fails, with mu_max
 // between mu and mu * mu_inc, so MATLAB reports one epoch.
 TEST(MatlabParity, TrainlmCountsTheEpochInWhichMuPassesMuMax) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: the epoch in which mu passes mu_max counts (weights "
-         "unchanged; the stop comes at the next epoch's test mu >= mu_max), so MATLAB reports "
-         "1 epoch here; libtrain stops inside the epoch and reports 0";
   const Fixture fixture = Small();
   parity::LmParams params;
   Vector start;
@@ -591,11 +488,6 @@ TEST(MatlabParity, TrainlmCountsTheEpochInWhichMuPassesMuMax) {
 }
 
 TEST(MatlabParity, TrainbrFirstEpochs) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: trainbr re-evaluates the Jacobian after the LM step and "
-         "takes gamma = N - alpha tr((beta J^T J + alpha I)^-1) with the J^T J of the new point; "
-         "libtrain uses the J^T J of the epoch's start (NNT 4 / 2008 trainbr); split at epoch 2: "
-         "perf 0.29333700821971537 vs MATLAB 0.29293149112982519";
   const Fixture fixture = Small();
   ExpectParity(fixture, Options(Algorithm::kBayesianRegularization),
                parity::TrainBr(fixture.reference, fixture.x0, kEpochs, true));
@@ -613,11 +505,6 @@ TEST(MatlabParity, TrainbrLegacy2002PresetKeepsTheStartJacobian) {
 // --- a second shape, for the trainers whose restart period (N = 13) then lies beyond 10 epochs ---
 
 TEST(MatlabParity, TwoInputNetworkScgAndCgp) {
-  GTEST_SKIP()
-      << "departs from MATLAB R2012b: the trainscg restart phase (rem(epoch, N) == 0, 0-based) and "
-         "the traincgp departures above (its line search is ready: LineSearch with "
-         "LineSearchState; needs conjugate_gradient.cc to carry the state), on a 2-3-1 network; "
-         "trainscg splits at epoch 2: perf 0.14172325746820671 vs MATLAB 0.14383794060627564";
   const Fixture fixture(2, 3);
   ExpectParity(fixture, Options(Algorithm::kScaledConjugateGradient),
                parity::TrainScg(fixture.reference, fixture.x0, kEpochs));
