@@ -30,6 +30,7 @@ struct TrainArgs {
   std::string data, inputs, outputs, hidden = "10", algorithm = "lm";
   std::string division = "random:0.7,0.15,0.15", out, record;
   std::string scaling = "mapminmax", hidden_activation = "tansig", output_activation = "purelin";
+  std::string initialization = "nguyen-widrow";
   std::uint64_t seed = 1;
   int restarts = 1, threads = 0, training_threads = 1;
   std::optional<int> epochs, max_fail;
@@ -153,6 +154,7 @@ nlohmann::json StoredArgs(const TrainArgs& a) {
           {"--record", a.record},
           {"--scaling", a.scaling},
           {"--hidden-activation", a.hidden_activation},
+          {"--initialization", a.initialization},
           {"--output-activation", a.output_activation},
           {"--seed", a.seed},
           {"--restarts", a.restarts},
@@ -240,6 +242,7 @@ void MergeStoredArgs(const CLI::App& cmd, const std::string& stored_text, const 
       else if (option == "--record") set(a->record);
       else if (option == "--scaling") set(a->scaling);
       else if (option == "--hidden-activation") set(a->hidden_activation);
+      else if (option == "--initialization") set(a->initialization);
       else if (option == "--output-activation") set(a->output_activation);
       else if (option == "--seed") set(a->seed);
       else if (option == "--restarts") set(a->restarts);
@@ -314,6 +317,10 @@ CommandRun SetupTrain(CLI::App& parent) {
   cmd->add_option("--hidden-activation", a->hidden_activation, "tansig|logsig|purelin|relu|elliott")
       ->capture_default_str();
   cmd->add_option("--output-activation", a->output_activation, "purelin|tansig|logsig|...")
+      ->capture_default_str();
+  cmd->add_option("--initialization", a->initialization,
+                  "nguyen-widrow (the paper's) | nguyen-widrow-matlab (MATLAB's initnw) | glorot | "
+                  "uniform")
       ->capture_default_str();
   cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
                 "MATLAB NNT 4 (2002) defaults: for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6");
@@ -397,6 +404,12 @@ CommandRun SetupTrain(CLI::App& parent) {
     const auto output_act = train::ActivationFromString(a->output_activation);
     if (!output_act) throw InputError("--output-activation '" + a->output_activation + "': unknown");
     o.output_activation = *output_act;
+    const auto initialization = train::InitializationFromString(a->initialization);
+    if (!initialization) {
+      throw InputError("--initialization '" + a->initialization +
+                       "': expected nguyen-widrow, nguyen-widrow-matlab, glorot or uniform");
+    }
+    o.initialization = *initialization;
     if (a->algorithm == "incremental") {
       o.incremental = true;
     } else {

@@ -73,7 +73,9 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
     mu = state.Scalar("mu", std::numeric_limits<double>::min(), std::numeric_limits<double>::max());  // > 0, else the mu loop would not end
     sse = state.Scalar("sse");
     ssw = state.Scalar("ssw");
-    gamma = state.Scalar("gamma", 0.0, num_parameters);
+    // gamma is in [0, N] in exact arithmetic; R2012b does not clamp it, so rounding may put it a
+    // hair outside what this run wrote: the check refuses only values no run could produce.
+    gamma = state.Scalar("gamma", -num_parameters, 2.0 * num_parameters);
     alpha = state.Scalar("alpha");
     beta = state.Scalar("beta");
     objective = state.Scalar("objective");

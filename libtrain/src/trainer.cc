@@ -177,7 +177,8 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
   add("line_search_options", X(ls.scale_tolerance) + ";" + X(ls.alpha) + ";" + X(ls.beta) + ";" +
                                  X(ls.delta) + ";" + X(ls.gamma) + ";" + X(ls.low_limit) + ";" +
                                  X(ls.up_limit) + ";" + X(ls.max_step) + ";" + X(ls.min_step) +
-                                 ";" + X(ls.bmax) + ";" + std::to_string(ls.max_iterations));
+                                 ";" + X(ls.bmax) + ";" + std::to_string(ls.max_iterations) +
+                                 ";release " + std::to_string(static_cast<int>(ls.matlab_release)));
   const GradientDescentOptions& gd = m.gradient_descent;
   add("gradient_descent", X(gd.learning_rate) + ";" + X(gd.momentum) + ";" + X(gd.lr_increase) +
                               ";" + X(gd.lr_decrease) + ";" + X(gd.max_perf_increase));
@@ -189,7 +190,8 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
   add("scg", X(m.scg.sigma) + ";" + X(m.scg.lambda) + ";" + X(m.scg.mu));
   const LevenbergMarquardtOptions& lm = m.levenberg_marquardt;
   add("levenberg_marquardt", X(lm.mu) + ";" + X(lm.mu_decrease) + ";" + X(lm.mu_increase) + ";" +
-                                 X(lm.mu_max) + ";" + (m.initial_mu ? X(*m.initial_mu) : "default"));
+                                 X(lm.mu_max) + ";" + (m.initial_mu ? X(*m.initial_mu) : "default") +
+                                 ";release " + std::to_string(static_cast<int>(lm.release)));
   add("lbfgs", std::to_string(m.lbfgs.history));
   const IncrementalOptions& inc = o.incremental_options;
   add("incremental", X(inc.learning_rate) + ";" + X(inc.momentum) + ";" + (inc.shuffle ? "1" : "0"));
