@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
 #include "internal/evaluate.h"
 #include "internal/first_step.h"
@@ -15,11 +15,15 @@ namespace propsense::train {
 namespace internal {
 namespace {
 
-// rank(H) with MATLAB's default tolerance max(size(H)) eps(max singular value).
+// rank(H) with MATLAB's default tolerance max(size(H)) eps(max singular value). H is symmetric
+// (symmetric rank-two updates of I), so its singular values are |eigenvalues|: a symmetric
+// eigensolver, not Eigen's BDCSVD, whose template instances the linker would share with Ceres's
+// own (compiled with other flags; under ASan that pairing freed memory it had not allocated).
 Eigen::Index MatlabRank(const Matrix& h) {
-  const Vector singular = Eigen::BDCSVD<Matrix>(h).singularValues();
-  if (singular.size() == 0) return 0;
-  const double largest = singular[0];
+  if (h.size() == 0) return 0;
+  const Vector singular =
+      Eigen::SelfAdjointEigenSolver<Matrix>(h, Eigen::EigenvaluesOnly).eigenvalues().cwiseAbs();
+  const double largest = singular.maxCoeff();
   const double tolerance = static_cast<double>(std::max(h.rows(), h.cols())) *
                            (std::nextafter(largest, std::numeric_limits<double>::infinity()) -
                             largest);
