@@ -64,10 +64,7 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
     direction = state.VectorOf("direction", n);
     step = state.VectorOf("step", n);
     hessian = state.MatrixOf("hessian", n, n);
-    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
-    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
-    search.cost_change = state.Scalar("search_cost_change");
-    search.previous_cost = state.Scalar("search_previous_cost");
+    search = internal::LoadSearchState(state);
     restart = state.Scalar("restart") != 0.0;
     zero_steps = static_cast<int>(state.Scalar("zero_steps", 0.0, 2.0));
   } else {
@@ -80,10 +77,7 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
     state->vectors["direction"] = direction;
     state->vectors["step"] = step;
     state->matrices["hessian"] = hessian;
-    state->scalars["search_delta"] = search.delta;
-    state->scalars["search_tolerance"] = search.tolerance;
-    state->scalars["search_cost_change"] = search.cost_change;
-    state->scalars["search_previous_cost"] = search.previous_cost;
+    internal::SaveSearchState(search, state);
     state->scalars["restart"] = restart ? 1.0 : 0.0;
     state->scalars["zero_steps"] = zero_steps;
   });

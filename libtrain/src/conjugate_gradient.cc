@@ -58,10 +58,7 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
     previous_gradient = state.VectorOf("previous_gradient", n);
     previous_gradient_squared = state.Scalar("previous_gradient_squared", 0.0,
                                              std::numeric_limits<double>::max());
-    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
-    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
-    search.cost_change = state.Scalar("search_cost_change");
-    search.previous_cost = state.Scalar("search_previous_cost");
+    search = internal::LoadSearchState(state);
     if (powell_beale) {
       restart_direction = state.VectorOf("restart_direction", n);
       restart_gradient_change = state.VectorOf("restart_gradient_change", n);
@@ -77,10 +74,7 @@ TrainingSummary MinimizeConjugateGradient(DifferentiableFunction& f,
     state->vectors["previous_direction"] = previous_direction;
     state->vectors["previous_gradient"] = previous_gradient;
     state->scalars["previous_gradient_squared"] = previous_gradient_squared;
-    state->scalars["search_delta"] = search.delta;
-    state->scalars["search_tolerance"] = search.tolerance;
-    state->scalars["search_cost_change"] = search.cost_change;
-    state->scalars["search_previous_cost"] = search.previous_cost;
+    internal::SaveSearchState(search, state);
     if (powell_beale) {
       state->vectors["restart_direction"] = restart_direction;
       state->vectors["restart_gradient_change"] = restart_gradient_change;

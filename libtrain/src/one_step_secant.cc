@@ -33,10 +33,7 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
     cost = state.Scalar("cost");
     gradient = state.VectorOf("gradient", n);
     direction = state.VectorOf("direction", n);
-    search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
-    search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
-    search.cost_change = state.Scalar("search_cost_change");
-    search.previous_cost = state.Scalar("search_previous_cost");
+    search = internal::LoadSearchState(state);
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient);
     direction = -gradient;
@@ -45,10 +42,7 @@ TrainingSummary MinimizeOneStepSecant(DifferentiableFunction& f, LineSearchType 
     state->scalars["cost"] = cost;
     state->vectors["gradient"] = gradient;
     state->vectors["direction"] = direction;
-    state->scalars["search_delta"] = search.delta;
-    state->scalars["search_tolerance"] = search.tolerance;
-    state->scalars["search_cost_change"] = search.cost_change;
-    state->scalars["search_previous_cost"] = search.previous_cost;
+    internal::SaveSearchState(search, state);
   });
   while (running) {
     // MATLAB R2012b trainoss: ch_perf = perf at epoch 0, the last cost change after.

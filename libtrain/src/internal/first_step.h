@@ -2,6 +2,7 @@
 // One line-search step inside a trainer (MATLAB's carried delta, tol and ch_perf).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "propsense/train/epoch_monitor.h"
 #include "propsense/train/line_search.h"
@@ -39,6 +40,23 @@ inline LineSearchResult SearchAlongDirectionMatlab(LineSearchType type,
     }
   }
   return found;
+}
+
+// The line search's carried values in a checkpoint (the same keys for traincg*, trainbfg and
+// trainoss); LoadSearchState range-checks what a hostile file could make harmful.
+inline void SaveSearchState(const LineSearchState& search, TrainerState* state) {
+  state->scalars["search_delta"] = search.delta;
+  state->scalars["search_tolerance"] = search.tolerance;
+  state->scalars["search_cost_change"] = search.cost_change;
+  state->scalars["search_previous_cost"] = search.previous_cost;
+}
+inline LineSearchState LoadSearchState(const TrainerState& state) {
+  LineSearchState search;
+  search.delta = state.Scalar("search_delta", 0.0, std::numeric_limits<double>::max());
+  search.tolerance = state.Scalar("search_tolerance", 0.0, std::numeric_limits<double>::max());
+  search.cost_change = state.Scalar("search_cost_change");
+  search.previous_cost = state.Scalar("search_previous_cost");
+  return search;
 }
 
 }  // namespace propsense::train::internal
