@@ -105,6 +105,11 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
     state->matrices["jt_j"] = jt_j;
   });
   while (running) {
+    // MATLAB trainbr, as trainlm, stops at the start of an epoch when mu >= mu_max.
+    if (mu >= options.mu_max) {
+      monitor.Stop(StopReason::kMuMax);
+      break;
+    }
     bool accepted = false;
     double trial_ssw = 0.0, trial_objective = 0.0;
     rhs = beta * jt_r + alpha * *x;  // grad F / 2
@@ -127,8 +132,14 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
       if (monitor.stopped() || monitor.TimeExceeded()) break;
     }
     if (!accepted) {
-      if (!monitor.stopped()) monitor.Stop(StopReason::kMuMax);
-      break;
+      if (monitor.stopped()) break;  // time or non-finite trials
+      // The epoch in which mu passed mu_max counts, weights, gamma, alpha and beta unchanged
+      // (MATLAB trainbr updates them only while mu <= mu_max); the stop comes from the mu test
+      // at the start of the next epoch.
+      values.mu = mu;
+      values.step = 0.0;
+      running = monitor.EndEpoch(*x, sse / num_errors, gradient_norm(), values);
+      continue;
     }
     // gamma = N - alpha tr((beta J^T J + alpha I)^{-1}) (MacKay 1992, effective number of
     // parameters, with the Gauss–Newton Hessian of Foresee & Hagan 1997). kLegacy (NNT 4, 2008)

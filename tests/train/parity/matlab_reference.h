@@ -892,7 +892,9 @@ inline int TrainLmEpochsToMuMax(const TinyProblem& f, Vec x, int max_epochs, boo
 // alpha, beta re-estimated at the new point. R2012b (jacobian_at_new_point = true) takes J^T J at
 // the new point (it re-evaluates the Jacobian after the step, before gamma); NNT 4 (2002) and
 // the 2008 trainbr use the J^T J of the epoch's start. (R2012b's mse-scaled beta and jj give the
-// same F and step as these sums.) Reports E_D / m (mse) as the performance.
+// same F and step as these sums.) Reports E_D / m (mse) as the performance. Each epoch starts
+// with the stop test mu >= mu_max, so an epoch left by mu > mu_max still counts (weights and
+// hyperparameters unchanged) and the trajectory ends at the next epoch's test.
 inline Trajectory TrainBr(const TinyProblem& f, Vec x, int epochs, bool jacobian_at_new_point,
                           const LmParams& q = {0.005}) {
   Trajectory tr;
@@ -911,6 +913,7 @@ inline Trajectory TrainBr(const TinyProblem& f, Vec x, int epochs, bool jacobian
   double mu = q.mu;
   const Mat eye = Mat::Identity(n, n);
   for (int e = 0; e < epochs; ++e) {
+    if (mu >= q.mu_max) break;  // 'Maximum MU reached.' at the epoch's start
     f.Jacobian(x, &r, &jac);
     const Mat jj = jac.transpose() * jac;
     const Vec je = jac.transpose() * r;

@@ -493,6 +493,50 @@ TEST(MatlabParity, TrainbrFirstEpochs) {
                parity::TrainBr(fixture.reference, fixture.x0, kEpochs, true));
 }
 
+// trainbr as trainlm: the epoch in which mu passes mu_max counts (weights, gamma, alpha and beta
+// unchanged) and the run stops at the next epoch's test mu >= mu_max.
+TEST(MatlabParity, TrainbrCountsTheEpochInWhichMuPassesMuMax) {
+  const Fixture fixture = Small();
+  constexpr int kMaxEpochs = 8;
+  parity::LmParams params;
+  Vector start;
+  parity::Trajectory reference;
+  bool found = false;
+  for (double stretch : {1.0, 2.0, 3.0, 5.0, 8.0}) {
+    for (double mu : {1e-12, 1e-9, 1e-6, 1e-3, 1e-1}) {
+      params.mu = mu;
+      params.mu_max = 5.0 * mu;  // one failure (mu *= 10) passes it
+      start = stretch * fixture.x0;
+      reference = parity::TrainBr(fixture.reference, start, kMaxEpochs, true, params);
+      if (static_cast<int>(reference.perf.size()) < kMaxEpochs + 1) {
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  ASSERT_TRUE(found) << "no start found where a trainbr epoch passes mu_max";
+  const int reported = static_cast<int>(reference.perf.size()) - 1;
+  ASSERT_GE(reported, 1);
+  // The counted epoch left the weights where the epoch before had them.
+  EXPECT_EQ(reference.x[static_cast<std::size_t>(reported)],
+            reference.x[static_cast<std::size_t>(reported - 1)]);
+  NetworkObjective objective(fixture.spec, fixture.reference.p, fixture.reference.t);
+  MinimizerOptions options = Options(Algorithm::kBayesianRegularization);
+  options.initial_mu = params.mu;  // trainbr's mu (0.005 by default) is the initial_mu option
+  options.levenberg_marquardt.mu_max = params.mu_max;
+  options.stopping.max_epochs = kMaxEpochs;
+  Vector x = start;
+  const TrainingSummary summary = Minimize(objective, options, &x);
+  EXPECT_EQ(summary.stop_reason, StopReason::kMuMax) << summary.message;
+  EXPECT_EQ(summary.epochs, reported) << "MATLAB counts the epoch in which mu passed mu_max";
+  const Vector& want = reference.x.back();
+  EXPECT_LE((x - want).lpNorm<Eigen::Infinity>(),
+            kWeightTolerance * std::max(1.0, want.lpNorm<Eigen::Infinity>()));
+  ASSERT_EQ(static_cast<int>(summary.record.size()), reported + 1);
+  EXPECT_EQ(summary.record.back().step, 0.0);
+}
+
 // The 2002 preset keeps NNT 4's gamma from the J^T J of the epoch's start.
 TEST(MatlabParity, TrainbrLegacy2002PresetKeepsTheStartJacobian) {
   const Fixture fixture = Small();
