@@ -30,7 +30,7 @@ struct TrainArgs {
   std::string data, inputs, outputs, hidden = "10", algorithm = "lm";
   std::string division = "random:0.7,0.15,0.15", out, record;
   std::string scaling = "mapminmax", hidden_activation = "tansig", output_activation = "purelin";
-  std::string initialization = "nguyen-widrow";
+  std::string initialization = "nguyen-widrow-matlab";
   std::uint64_t seed = 1;
   int restarts = 1, threads = 0, training_threads = 1;
   std::optional<int> epochs, max_fail;
@@ -319,8 +319,8 @@ CommandRun SetupTrain(CLI::App& parent) {
   cmd->add_option("--output-activation", a->output_activation, "purelin|tansig|logsig|...")
       ->capture_default_str();
   cmd->add_option("--initialization", a->initialization,
-                  "nguyen-widrow (the paper's) | nguyen-widrow-matlab (MATLAB's initnw) | glorot | "
-                  "uniform")
+                  "nguyen-widrow-matlab (MATLAB's initnw, alias initnw) | nguyen-widrow (the 1990 "
+                  "paper's, alias nw) | glorot | uniform")
       ->capture_default_str();
   cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
                 "MATLAB NNT 4 (2002) defaults: for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6");
@@ -407,7 +407,8 @@ CommandRun SetupTrain(CLI::App& parent) {
     const auto initialization = train::InitializationFromString(a->initialization);
     if (!initialization) {
       throw InputError("--initialization '" + a->initialization +
-                       "': expected nguyen-widrow, nguyen-widrow-matlab, glorot or uniform");
+                       "': expected nguyen-widrow-matlab (initnw), nguyen-widrow (nw), glorot or "
+                       "uniform");
     }
     o.initialization = *initialization;
     if (a->algorithm == "incremental") {

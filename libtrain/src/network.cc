@@ -231,10 +231,8 @@ std::string_view ToString(Initialization initialization) {
 }
 
 std::optional<Initialization> InitializationFromString(std::string_view name) {
-  if (name == "nguyen-widrow" || name == "initnw" || name == "nw") {
-    return Initialization::kNguyenWidrow;
-  }
-  if (name == "nguyen-widrow-matlab") return Initialization::kNguyenWidrowMatlab;
+  if (name == "nguyen-widrow" || name == "nw") return Initialization::kNguyenWidrow;
+  if (name == "nguyen-widrow-matlab" || name == "initnw") return Initialization::kNguyenWidrowMatlab;
   if (name == "glorot" || name == "xavier") return Initialization::kGlorot;
   if (name == "uniform") return Initialization::kUniform;
   return std::nullopt;

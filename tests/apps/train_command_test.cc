@@ -241,14 +241,19 @@ namespace {
 // --initialization: MATLAB's initnw puts each first-layer row of a tansig layer at norm
 // 1.4 S^(1/R) (calcnw: 0.7 S^(1/R) scaled to tansig's active region [-2, 2]); the paper's
 // Nguyen-Widrow at 0.7 S^(1/R). One input, 4 hidden: |w| = 5.6 and 2.8 (0 epochs: the initial
-// weights are the model's). An unknown name is exit 2 naming the option.
+// weights are the model's). MATLAB's is the default and its name "initnw" means it; "nw" the
+// paper's. An unknown name is exit 2 naming the option.
 class TrainInitialization : public propsense_cli_test::CliFixture {};
 
 TEST_F(TrainInitialization, MatlabAndPaperNguyenWidrowScaleTheFirstLayer) {
   for (const auto& [name, norm] : {std::pair<std::string, double>{"nguyen-widrow-matlab", 5.6},
-                                   std::pair<std::string, double>{"nguyen-widrow", 2.8}}) {
-    const Result r = Run(TrainArgs("a_m", "y_n", "4") + " --epochs 0 --initialization " + name +
-                         " --out " + Path(name + ".json"));
+                                   std::pair<std::string, double>{"initnw", 5.6},
+                                   std::pair<std::string, double>{"", 5.6},
+                                   std::pair<std::string, double>{"nguyen-widrow", 2.8},
+                                   std::pair<std::string, double>{"nw", 2.8}}) {
+    const std::string option = name.empty() ? "" : " --initialization " + name;
+    const Result r = Run(TrainArgs("a_m", "y_n", "4") + " --epochs 0" + option + " --out " +
+                         Path(name + ".json"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json w = nlohmann::json::parse(Slurp(Path(name + ".json")))["weights"];
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(std::abs(w[k].get<double>()), norm, 1e-12) << name;

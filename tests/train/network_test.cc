@@ -191,10 +191,13 @@ TEST(Network, UniformInitializationStaysWithinTheRange) {
 
 TEST(Initialization, NamesRoundTrip) {
   for (Initialization m :
-       {Initialization::kNguyenWidrow, Initialization::kGlorot, Initialization::kUniform}) {
+       {Initialization::kNguyenWidrow, Initialization::kGlorot, Initialization::kUniform,
+        Initialization::kNguyenWidrowMatlab}) {
     EXPECT_EQ(InitializationFromString(ToString(m)), m);
   }
-  EXPECT_EQ(InitializationFromString("initnw"), Initialization::kNguyenWidrow);
+  // MATLAB's name means MATLAB's variant; "nw" the 1990 paper's.
+  EXPECT_EQ(InitializationFromString("initnw"), Initialization::kNguyenWidrowMatlab);
+  EXPECT_EQ(InitializationFromString("nw"), Initialization::kNguyenWidrow);
   EXPECT_FALSE(InitializationFromString("he").has_value());
 }
 

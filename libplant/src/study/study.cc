@@ -166,14 +166,17 @@ StudyResult RunStudy(const StudyOptions& options, const StudyProgress& progress)
   end_stage("inputs");
 
   // ---- virtual sensors ----
+  // `seed` is the study's one seed (--seed): the sensors' training takes it as well.
+  SensorTrainingOptions training = options.training;
+  training.seed = options.seed;
   result.sensors = TrainStudySensors(
-      options.data_dir, ship, options.training,
+      options.data_dir, ship, training,
       [&](const std::string& name, int index, int count) {
         say("sensors", name + " (" + std::to_string(index + 1) + "/" + std::to_string(count) + ")");
       });
   end_stage("virtual sensors");
   say("sensors", "trainer comparison on the hull-resistance sensor");
-  result.trainer_comparison = CompareTrainers(options.data_dir, options.training);
+  result.trainer_comparison = CompareTrainers(options.data_dir, training);
   end_stage("trainer comparison");
 
   // ---- static resistance, seed Fig. 7 ----

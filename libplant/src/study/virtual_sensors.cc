@@ -35,6 +35,7 @@ train::TrainOptions OptionsFor(const VirtualSensorSpec& spec, const SensorTraini
   t.outputs = {spec.output};
   t.division = train::ParseDivision("column:split");
   t.hidden_sizes = {spec.hidden_neurons > 0 ? spec.hidden_neurons : o.hidden_neurons};
+  t.initialization = o.initialization;
   t.minimizer.algorithm = o.algorithm;
   t.minimizer.stopping.max_epochs = o.epochs;
   t.minimizer.stopping.max_fail = o.max_fail;

@@ -88,6 +88,23 @@ TEST(RunStudy, SameSeedGivesTheSameNumbersSlow) {
   EXPECT_EQ(first, numbers(2));
 }
 
+// The study's seed reaches the sensors' training (it once set only the scenarios' noise): a
+// different seed trains different sensors.
+TEST(RunStudy, TheSeedReachesTheSensorTrainingSlow) {
+  StudyOptions o = Shipped();
+  o.displacements_t = {16500};
+  o.figure_full_load_t = 16500;
+  o.scenario_duration_s = 60.0;
+  const StudyResult first = RunStudy(o);
+  o.seed = 2;
+  const StudyResult second = RunStudy(o);
+  ASSERT_EQ(first.sensors.sensors.size(), second.sensors.sensors.size());
+  for (std::size_t i = 0; i < first.sensors.sensors.size(); ++i) {
+    EXPECT_NE(first.sensors.sensors[i].test.rmse, second.sensors.sensors[i].test.rmse)
+        << first.sensors.sensors[i].spec.name;
+  }
+}
+
 TEST(StudyOptions, NameTheBadFieldAndAnInputOutsideTheShip) {
   StudyOptions o;
   std::string error;

@@ -59,18 +59,19 @@ std::vector<LayerLayout> ComputeLayout(const NetworkSpec& spec);
 
 enum class Initialization { kNguyenWidrow, kGlorot, kUniform, kNguyenWidrowMatlab };
 std::string_view ToString(Initialization initialization);
-// "nguyen-widrow" (also "initnw", "nw") "glorot" (also "xavier") "uniform" "nguyen-widrow-matlab"
+// "nguyen-widrow-matlab" (also "initnw", MATLAB's name) "nguyen-widrow" (also "nw", the 1990
+// paper's) "glorot" (also "xavier") "uniform"
 std::optional<Initialization> InitializationFromString(std::string_view name);
 
 struct InitializationOptions {
-  Initialization method = Initialization::kNguyenWidrow;  // MATLAB initnw
+  Initialization method = Initialization::kNguyenWidrowMatlab;  // MATLAB initnw
   double uniform_range = 0.5;                              // kUniform: weights in [-r, r]
   std::uint64_t seed = 1;
   bool IsValid(std::string* error) const;
 };
 // Initialisation methods (all draws from one std::mt19937_64 seeded with `seed`, mapped to
 // doubles bit-exactly so results do not depend on the standard library):
-//  kNguyenWidrow (Nguyen & Widrow 1990, IJCNN; MATLAB initnw/calcnw): every hidden layer (and a
+//  kNguyenWidrow (Nguyen & Widrow 1990, IJCNN, the paper's form): every hidden layer (and a
 //    bounded non-linear output layer) with H neurons and n inputs gets random unit directions
 //    scaled to |w_j| = beta = 0.7 H^(1/n), and biases spread evenly over [-beta, beta] with the
 //    sign of w_j1 (calcnw); the sizes assume inputs in [-1, 1] (mapminmax). Layers with a

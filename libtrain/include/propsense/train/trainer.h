@@ -36,7 +36,8 @@ struct TrainOptions {
   Activation hidden_activation = Activation::kTanh;
   Activation output_activation = Activation::kLinear;
   bool shortcut = false;
-  Initialization initialization = Initialization::kNguyenWidrow;
+  // MATLAB's initnw, as fitnet (and NNT 4) initialise; kNguyenWidrow is the 1990 paper's.
+  Initialization initialization = Initialization::kNguyenWidrowMatlab;
   double initialization_range = 0.5;  // kUniform only
   // Scaling (fitted on the training samples only).
   ScalerOptions input_scaling;   // mapminmax [-1, 1], removeconstantrows

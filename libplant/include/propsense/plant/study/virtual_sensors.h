@@ -20,6 +20,7 @@
 #include "propsense/plant/simulation/ship_config.h"
 #include "propsense/train/minimizer.h"
 #include "propsense/train/model.h"
+#include "propsense/train/network.h"
 #include "propsense/train/point_model.h"
 #include "propsense/train/table.h"
 
@@ -56,6 +57,13 @@ struct SensorTrainingOptions {
   // tank: test RMSE 4.2 kN at 6 against 3.2 kN at 100, LM's 3.1 kN; the study's README);
   // patience costs only epochs.
   int max_fail = 100;
+  // The 1990 paper's Nguyen-Widrow weights (row norm 0.7 S^(1/R)), not MATLAB initnw's (1.4
+  // S^(1/R), propsense train's default): measured on the shipped data, the quick study (one start,
+  // 300 epochs) trains every sensor 2-10x better from them on each of seeds 1-8 (e.g. K_Q 0.35-0.84 %
+  // against 1.65-6.4 % relative RMSE, t 0.010-0.024 against 0.018-0.064), and the full study
+  // (5 starts, 5000 epochs) comes out even over seeds 1-4 (initnw better on P_B and R at full
+  // load, worse on K_T and R in ballast).
+  train::Initialization initialization = train::Initialization::kNguyenWidrow;
   std::uint64_t seed = 1;
   int threads = 0;            // for the restarts; 0: one per core
   bool IsValid(std::string* error) const;
