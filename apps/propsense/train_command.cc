@@ -36,7 +36,7 @@ struct TrainArgs {
   std::optional<int> epochs, max_fail;
   std::optional<double> goal, min_grad, time_s, learning_rate, momentum;
   double regularization = 0.0;
-  bool legacy_2002 = false, json = false, quiet = false;
+  bool legacy_2002 = false, matlab_2008 = false, json = false, quiet = false;
   std::string init, checkpoint, resume, stop = "max_fail";
   bool refit_scalers = false;
   int checkpoint_every = 0, strip = 5;
@@ -169,6 +169,7 @@ nlohmann::json StoredArgs(const TrainArgs& a) {
           {"--momentum", opt(a.momentum)},
           {"--regularization", a.regularization},
           {"--matlab-legacy-2002", a.legacy_2002},
+          {"--matlab-2008", a.matlab_2008},
           {"--init", a.init},
           {"--refit-scalers", a.refit_scalers},
           {"--stop", a.stop},
@@ -257,6 +258,7 @@ void MergeStoredArgs(const CLI::App& cmd, const std::string& stored_text, const 
       else if (option == "--momentum") set_optional(a->momentum);
       else if (option == "--regularization") set(a->regularization);
       else if (option == "--matlab-legacy-2002") set(a->legacy_2002);
+      else if (option == "--matlab-2008") set(a->matlab_2008);
       else if (option == "--init") set(a->init);
       else if (option == "--refit-scalers") set(a->refit_scalers);
       else if (option == "--stop") set(a->stop);
@@ -323,7 +325,11 @@ CommandRun SetupTrain(CLI::App& parent) {
                   "paper's, alias nw) | glorot | uniform")
       ->capture_default_str();
   cmd->add_flag("--matlab-legacy-2002", a->legacy_2002,
-                "MATLAB NNT 4 (2002) defaults: for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6");
+                "MATLAB NNT 4 (2002): for cgf/cgp/cgb epochs 100, max_fail 5, min_grad 1e-6 and NNT 4's "
+                "srchcha; lm/br with the plain-sum step and gamma from the epoch's start");
+  cmd->add_flag("--matlab-2008", a->matlab_2008,
+                "MATLAB 2008 (NNT 6): lm/br with the plain-sum step and gamma from the epoch's start, "
+                "the rest as R2012b (the default)");
   cmd->add_option("--stop", a->stop,
                   "validation stop rule: max_fail (MATLAB), or Prechelt's gl:ALPHA, pq:ALPHA, up:S")
       ->capture_default_str();
@@ -422,7 +428,11 @@ CommandRun SetupTrain(CLI::App& parent) {
       }
       o.minimizer.algorithm = *algorithm;
     }
+    if (a->legacy_2002 && a->matlab_2008) {
+      throw InputError("--matlab-legacy-2002 and --matlab-2008: choose one MATLAB release");
+    }
     if (a->legacy_2002) o.ApplyMatlabLegacy2002();
+    if (a->matlab_2008) o.ApplyMatlab2008();
     train::StoppingCriteria& stop = o.minimizer.stopping;
     if (a->epochs) stop.max_epochs = *a->epochs;
     if (a->goal) stop.goal = *a->goal;

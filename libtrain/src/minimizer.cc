@@ -109,6 +109,13 @@ MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm) {
   return options;
 }
 
+MinimizerOptions Matlab2008Options(Algorithm algorithm) {
+  MinimizerOptions options;
+  options.algorithm = algorithm;
+  options.levenberg_marquardt.release = LevenbergMarquardtRelease::kLegacy;
+  return options;
+}
+
 bool MinimizerOptions::IsValid(std::string* error) const {
   if (!stopping.IsValid(error)) return false;
   if (initial_mu && !(*initial_mu > 0.0)) {

@@ -224,7 +224,22 @@ MinimizerOptions TrainOptions::DefaultMinimizer() {
 }
 
 void TrainOptions::ApplyMatlabLegacy2002() {
-  minimizer.stopping = MatlabLegacy2002Options(minimizer.algorithm).stopping;
+  const MinimizerOptions legacy = MatlabLegacy2002Options(minimizer.algorithm);
+  minimizer.stopping = legacy.stopping;
+  minimizer.line_search_options.matlab_release = legacy.line_search_options.matlab_release;
+  minimizer.levenberg_marquardt.release = legacy.levenberg_marquardt.release;
+}
+
+void TrainOptions::ApplyMatlab2008() {
+  minimizer.levenberg_marquardt.release =
+      Matlab2008Options(minimizer.algorithm).levenberg_marquardt.release;
+}
+
+TrainOptions TrainOptions::Matlab2008(Algorithm algorithm) {
+  TrainOptions options;
+  options.minimizer.algorithm = algorithm;
+  options.ApplyMatlab2008();
+  return options;
 }
 
 TrainOptions TrainOptions::MatlabLegacy2002(Algorithm algorithm) {

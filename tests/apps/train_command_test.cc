@@ -245,6 +245,24 @@ namespace {
 // paper's. An unknown name is exit 2 naming the option.
 class TrainInitialization : public propsense_cli_test::CliFixture {};
 
+// The MATLAB release flags reach the trainer: for trainlm both old releases take the plain-sum
+// step (same stopping rule too), so --matlab-2008 and --matlab-legacy-2002 train the same
+// weights, and R2012b's mean-normalised step (the default) others. Both flags: exit 2.
+TEST_F(TrainInitialization, MatlabReleaseFlagsChangeTheLevenbergMarquardtStep) {
+  auto weights = [&](const std::string& flag, const std::string& name) {
+    const Result r = Run(TrainArgs() + " --algorithm lm --epochs 5 --max-fail 0 " + flag +
+                         " --out " + Path(name));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(Slurp(Path(name)))["weights"].dump();
+  };
+  const std::string w2008 = weights("--matlab-2008", "m2008.json");
+  EXPECT_EQ(w2008, weights("--matlab-legacy-2002", "m2002.json"));
+  EXPECT_NE(w2008, weights("", "m2012.json"));
+  const Result both = Run(TrainArgs() + " --matlab-2008 --matlab-legacy-2002 --out " + Path("x.json"));
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("choose one MATLAB release"), std::string::npos) << both.err;
+}
+
 TEST_F(TrainInitialization, MatlabAndPaperNguyenWidrowScaleTheFirstLayer) {
   for (const auto& [name, norm] : {std::pair<std::string, double>{"nguyen-widrow-matlab", 5.6},
                                    std::pair<std::string, double>{"initnw", 5.6},

@@ -90,6 +90,19 @@ TEST(MinimizerOptions, Legacy2002PresetChangesTheCgFamilyAndTheLevenbergMarquard
   EXPECT_FALSE(scg.stopping.min_gradient.has_value());
 }
 
+TEST(MinimizerOptions, Matlab2008PresetChangesOnlyTheLevenbergMarquardtForm) {
+  for (Algorithm algorithm : {Algorithm::kLevenbergMarquardt, Algorithm::kBayesianRegularization,
+                              Algorithm::kConjugateGradientFletcherReeves}) {
+    const MinimizerOptions m2008 = Matlab2008Options(algorithm);
+    EXPECT_EQ(m2008.algorithm, algorithm);
+    EXPECT_EQ(m2008.levenberg_marquardt.release, LevenbergMarquardtRelease::kLegacy);
+    EXPECT_EQ(m2008.line_search_options.matlab_release, LineSearchOptions::MatlabRelease::kR2012b);
+    EXPECT_EQ(m2008.stopping.max_epochs, 1000);
+    EXPECT_FALSE(m2008.stopping.max_fail.has_value());
+    EXPECT_FALSE(m2008.stopping.min_gradient.has_value());
+  }
+}
+
 TEST(MinimizerOptions, InvalidOptionsNameTheField) {
   struct Case {
     MinimizerOptions options;

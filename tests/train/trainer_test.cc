@@ -206,6 +206,28 @@ TEST(TrainOptions, DefaultsAreFitnetsAndTheLegacyPresetIsNnt4) {
   const TrainOptions legacy_lm = TrainOptions::MatlabLegacy2002(Algorithm::kLevenbergMarquardt);
   EXPECT_EQ(legacy_lm.minimizer.stopping.max_epochs, 1000);
   EXPECT_FALSE(legacy_lm.minimizer.stopping.max_fail.has_value());
+  // The preset reaches the trainers' release forms, not only the stopping rule, and keeps the
+  // line search's other parameters.
+  EXPECT_EQ(legacy.minimizer.line_search_options.matlab_release,
+            LineSearchOptions::MatlabRelease::kNnt4);
+  EXPECT_EQ(legacy_lm.minimizer.levenberg_marquardt.release, LevenbergMarquardtRelease::kLegacy);
+  TrainOptions tuned;
+  tuned.minimizer.algorithm = Algorithm::kConjugateGradientPolakRibiere;
+  tuned.minimizer.line_search_options.delta = 0.05;
+  tuned.ApplyMatlabLegacy2002();
+  EXPECT_EQ(tuned.minimizer.line_search_options.delta, 0.05);
+  EXPECT_EQ(tuned.minimizer.line_search_options.matlab_release,
+            LineSearchOptions::MatlabRelease::kNnt4);
+  const TrainOptions m2008 = TrainOptions::Matlab2008();
+  EXPECT_EQ(m2008.minimizer.algorithm, Algorithm::kLevenbergMarquardt);
+  EXPECT_EQ(m2008.minimizer.levenberg_marquardt.release, LevenbergMarquardtRelease::kLegacy);
+  EXPECT_EQ(m2008.minimizer.line_search_options.matlab_release,
+            LineSearchOptions::MatlabRelease::kR2012b);
+  EXPECT_EQ(m2008.minimizer.stopping.max_epochs, 1000);
+  // Every MATLAB preset initialises with MATLAB's initnw.
+  EXPECT_EQ(o.initialization, Initialization::kNguyenWidrowMatlab);
+  EXPECT_EQ(legacy.initialization, Initialization::kNguyenWidrowMatlab);
+  EXPECT_EQ(m2008.initialization, Initialization::kNguyenWidrowMatlab);
   EXPECT_EQ(ParseHiddenSizes("10,5"), std::vector<int>({10, 5}));
   EXPECT_TRUE(ParseHiddenSizes("0").empty());
   EXPECT_THROW(ParseHiddenSizes("10,0"), InputError);

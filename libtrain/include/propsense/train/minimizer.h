@@ -78,6 +78,12 @@ struct MinimizerOptions {
 // algorithms get today's defaults.
 MinimizerOptions MatlabLegacy2002Options(Algorithm algorithm);
 
+// MATLAB's 2008 toolbox (NNT 6): today's defaults except trainlm's plain-sum step
+// (J^T J + mu I) dx = -J^T e and trainbr's gamma from the J^T J of the epoch's start
+// (LevenbergMarquardtRelease::kLegacy), the two departures of R2012b from it that the 2008
+// sources we checked show (trainscg v6 is R2012b's; training-reference §2).
+MinimizerOptions Matlab2008Options(Algorithm algorithm);
+
 // Minimises f from *x (updated in place to the returned solution: the best-validation iterate
 // when validation stopping is active, else the last accepted iterate). Never throws for
 // numerical trouble: the summary says what happened. LM/BR need f to be a LeastSquaresFunction

@@ -92,12 +92,17 @@ struct TrainOptions {
   static MinimizerOptions DefaultMinimizer();
   // MATLAB 2002 (NNT 4) defaults through MatlabLegacy2002Options (minimizer.h): for the CG
   // family (traincgf/p/b) epochs 100, max_fail 5, min_grad 1e-6, with NNT 4's stop at
-  // numFail > max_fail stored as max_fail = 6 (propsense stops at val_fail >= max_fail); other
-  // algorithms keep today's defaults. Apply after choosing minimizer.algorithm; replaces
-  // minimizer.stopping.
+  // numFail > max_fail stored as max_fail = 6 (propsense stops at val_fail >= max_fail), and
+  // NNT 4's srchcha; trainlm's and trainbr's kLegacy forms; other algorithms keep today's
+  // defaults. Apply after choosing minimizer.algorithm; replaces minimizer.stopping and sets
+  // the line search's and LM's release (their other parameters are kept).
   static TrainOptions MatlabLegacy2002(
       Algorithm algorithm = Algorithm::kConjugateGradientFletcherReeves);
   void ApplyMatlabLegacy2002();
+  // MATLAB 2008 (NNT 6) through Matlab2008Options: trainlm's and trainbr's kLegacy forms,
+  // everything else as today (R2012b). Sets only levenberg_marquardt.release.
+  static TrainOptions Matlab2008(Algorithm algorithm = Algorithm::kLevenbergMarquardt);
+  void ApplyMatlab2008();
   std::string AlgorithmName() const;  // "trainlm", ..., or "incremental"
   bool IsValid(std::string* error) const;
 };
