@@ -1,13 +1,21 @@
-// Simulated seconds per wall second for the ferry at the default step (0.05 s), without the
-// log, plus a per-component timing of one plant right-hand side to say where the time goes.
-// Target (issue): >= 100 000x real time on one core (one hour of ship time in < 36 ms).
-//   build/bench/bench_simulator [ROOT]     (ROOT defaults to the source dir)
+// Simulated seconds per second for the ferry at the default step (0.05 s), without the log:
+//  1. every shipped scenario (datasets/scenarios/*.json, each on datasets/ships/ferry.json, the
+//     only ship file and the one the dataset generator uses), over the scenario's own duration:
+//     the integration loop alone and the whole Simulate call (building the ship and its hull
+//     tables, the efficiency optimiser's table, the trim, the loop), in thread CPU time, best
+//     of N; the slowest whole call is the headline (issue 14: >= 100 000x real time);
+//  2. fault_diesel_gain stretched to one hour of ship time (the long-run loop rate);
+//  3. a per-component timing of one plant right-hand side to say where the loop's time goes.
+//   build/bench/bench_simulator [ROOT] [REPEATS]   (ROOT defaults to the source dir, REPEATS 7)
 #include <time.h>
 
 #include <chrono>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "propsense/plant/simulation/scenario.h"
 #include "propsense/plant/simulation/simulator.h"
@@ -26,12 +34,87 @@ double NanosecondsPerCall(F&& f, int calls) {
   return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / calls;
 }
 
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct ScenarioTiming {
+  std::string name;
+  std::string mode;
+  double simulated_s = 0.0;
+  double best_call_cpu_s = 1e300;   // whole Simulate call, thread CPU
+  double best_loop_factor = 0.0;    // the loop alone, simulated s per CPU s
+};
+
+// Best of `repeats` runs of one scenario over its own duration, log off.
+ScenarioTiming TimeScenario(const propsense::plant::ShipConfig& ship,
+                            const propsense::plant::Scenario& scenario, int repeats) {
+  using namespace propsense::plant;
+  SimulationOptions options;
+  options.record_log = false;
+  ScenarioTiming timing;
+  timing.name = scenario.name;
+  timing.mode = ToString(scenario.mode);
+  for (int repeat = 0; repeat < repeats; ++repeat) {
+    const double cpu0 = ThreadCpuSeconds();
+    const SimulationReport r = Simulate(ship, scenario, options);
+    timing.best_call_cpu_s = std::min(timing.best_call_cpu_s, ThreadCpuSeconds() - cpu0);
+    timing.best_loop_factor = std::max(timing.best_loop_factor, r.cpu_realtime_factor);
+    timing.simulated_s = r.simulated_s;
+  }
+  return timing;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace propsense::plant;
   const std::string root = argc > 1 ? argv[1] : PROPSENSE_SOURCE_DIR;
+  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
   const ShipConfig ship = LoadShipConfig(root + "/datasets/ships/ferry.json");
+
+  std::vector<std::string> scenario_files;
+  for (const auto& entry : std::filesystem::directory_iterator(root + "/datasets/scenarios")) {
+    if (entry.path().extension() == ".json") scenario_files.push_back(entry.path().string());
+  }
+  std::sort(scenario_files.begin(), scenario_files.end());
+  // Two lengths per scenario: its own duration (what the shipped file costs; the set-up is a
+  // large share of a 600-900 s run) and one hour of ship time (the issue's figure: the set-up
+  // amortised as in a long voyage; the events all lie in the first 500 s).
+  std::printf("every shipped scenario on ferry.json, log off, thread CPU time, best of %d "
+              "(x real = ship seconds per CPU second):\n"
+              "  %-34s %-12s %7s %12s %12s %10s %12s %10s\n",
+              repeats, "scenario", "mode", "ship s", "loop x real", "call x real", "call ms",
+              "1 h x real", "1 h ms");
+  std::string slowest_own, slowest_hour;
+  double slowest_own_factor = 1e300, slowest_hour_factor = 1e300;
+  for (const std::string& file : scenario_files) {
+    const Scenario own = LoadScenario(file);
+    Scenario hour = own;
+    hour.duration_s = 3600.0;
+    const ScenarioTiming t = TimeScenario(ship, own, repeats);
+    const ScenarioTiming t_hour = TimeScenario(ship, hour, repeats);
+    const double own_factor = t.simulated_s / t.best_call_cpu_s;
+    const double hour_factor = t_hour.simulated_s / t_hour.best_call_cpu_s;
+    std::printf("  %-34s %-12s %7.0f %12.0f %12.0f %10.2f %12.0f %10.2f\n", t.name.c_str(),
+                t.mode.c_str(), t.simulated_s, t.best_loop_factor, own_factor,
+                t.best_call_cpu_s * 1e3, hour_factor, t_hour.best_call_cpu_s * 1e3);
+    if (own_factor < slowest_own_factor) {
+      slowest_own_factor = own_factor;
+      slowest_own = t.name;
+    }
+    if (hour_factor < slowest_hour_factor) {
+      slowest_hour_factor = hour_factor;
+      slowest_hour = t.name;
+    }
+  }
+  std::printf("slowest whole Simulate call: over 1 h of ship time %s at %.0fx real time (target "
+              ">= 100000x); over its own duration %s at %.0fx\n\n",
+              slowest_hour.c_str(), slowest_hour_factor, slowest_own.c_str(),
+              slowest_own_factor);
+
   Scenario scenario = LoadScenario(root + "/datasets/scenarios/fault_diesel_gain.json");
   scenario.duration_s = 3600.0;  // one hour of ship time
   SimulationOptions options;
@@ -40,7 +123,7 @@ int main(int argc, char** argv) {
   // the thread's CPU time of the whole Simulate call (including building the ship, the hull
   // table and the trim) is printed as well.
   double best = 0.0, best_wall = 1e9, best_cpu = 1e9, best_loop_cpu = 0.0;
-  for (int repeat = 0; repeat < 5; ++repeat) {
+  for (int repeat = 0; repeat < repeats; ++repeat) {
     timespec cpu0{}, cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const SimulationReport r = Simulate(ship, scenario, options);
@@ -54,10 +137,10 @@ int main(int argc, char** argv) {
       best_wall = r.wall_s;
     }
   }
-  std::printf("simulator: ferry, %s, 3600 s at step %.3f s: best of 5 = %.0fx real time "
+  std::printf("simulator: ferry, %s, 3600 s at step %.3f s: best of %d = %.0fx real time "
               "(%.2f ms wall per simulated hour in the loop; target >= 100000x, < 36 ms); "
               "per CPU second of the loop %.0fx; whole Simulate call %.2f ms thread CPU time\n",
-              scenario.name.c_str(), scenario.step_s, best, best_wall * 1e3, best_loop_cpu,
+              scenario.name.c_str(), scenario.step_s, repeats, best, best_wall * 1e3, best_loop_cpu,
               best_cpu * 1e3);
 
   // Where the time goes: one call of each part of the right-hand side, built as Simulate
