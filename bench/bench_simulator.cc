@@ -6,7 +6,9 @@
 //     of N; the slowest whole call is the headline (issue 14: >= 100 000x real time);
 //  2. fault_diesel_gain stretched to one hour of ship time (the long-run loop rate);
 //  3. a per-component timing of one plant right-hand side to say where the loop's time goes.
-//   build/bench/bench_simulator [ROOT] [REPEATS]   (ROOT defaults to the source dir, REPEATS 7)
+//   build/bench/bench_simulator [ROOT] [REPEATS] [ONLY]
+// ROOT defaults to the source dir, REPEATS to 7; ONLY (part of a scenario name) times only the
+// matching scenarios and skips parts 2 and 3 (for a profiler run on one scenario).
 #include <time.h>
 
 #include <chrono>
@@ -73,11 +75,15 @@ int main(int argc, char** argv) {
   using namespace propsense::plant;
   const std::string root = argc > 1 ? argv[1] : PROPSENSE_SOURCE_DIR;
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 7;
+  const std::string only = argc > 3 ? argv[3] : "";
   const ShipConfig ship = LoadShipConfig(root + "/datasets/ships/ferry.json");
 
   std::vector<std::string> scenario_files;
   for (const auto& entry : std::filesystem::directory_iterator(root + "/datasets/scenarios")) {
-    if (entry.path().extension() == ".json") scenario_files.push_back(entry.path().string());
+    if (entry.path().extension() == ".json" &&
+        entry.path().stem().string().find(only) != std::string::npos) {
+      scenario_files.push_back(entry.path().string());
+    }
   }
   std::sort(scenario_files.begin(), scenario_files.end());
   // Two lengths per scenario: its own duration (what the shipped file costs; the set-up is a
@@ -114,6 +120,7 @@ int main(int argc, char** argv) {
               ">= 100000x); over its own duration %s at %.0fx\n\n",
               slowest_hour.c_str(), slowest_hour_factor, slowest_own.c_str(),
               slowest_own_factor);
+  if (!only.empty()) return 0;
 
   Scenario scenario = LoadScenario(root + "/datasets/scenarios/fault_diesel_gain.json");
   scenario.duration_s = 3600.0;  // one hour of ship time

@@ -325,15 +325,35 @@ double HoltropMennenHalfEntranceAngle(const HoltropMennenInput& in) {
                                std::pow(100.0 * in.displaced_volume_m3 / (L * L * L), 0.16302));
 }
 
-HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double ship_speed_mps,
-                                         const HoltropMennenOptions& options) {
+namespace {
+
+void CheckHoltropMennenArguments(const HoltropMennenInput& input,
+                                 const HoltropMennenOptions& options) {
   std::string error;
   if (!input.IsValid(&error)) throw InputError("Holtrop-Mennen input: " + error);
   if (!options.IsValid(&error)) throw InputError("Holtrop-Mennen options: " + error);
+}
+
+// The speed-dependent part of ComputeHoltropMennen, for valid arguments and the hull's
+// coefficients (split off so that a table computes the coefficients once per loading).
+HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullCoefficients& h,
+                                    double ship_speed_mps, const HoltropMennenOptions& options);
+
+}  // namespace
+
+HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double ship_speed_mps,
+                                         const HoltropMennenOptions& options) {
+  CheckHoltropMennenArguments(input, options);
   if (!Positive(ship_speed_mps)) {
     throw InputError("Holtrop-Mennen: ship_speed_mps must be > 0, got " + Num(ship_speed_mps));
   }
-  const HullCoefficients h = ComputeHullCoefficients(input, options);
+  return EvaluateAtSpeed(input, ComputeHullCoefficients(input, options), ship_speed_mps, options);
+}
+
+namespace {
+
+HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullCoefficients& h,
+                                    double ship_speed_mps, const HoltropMennenOptions& options) {
   const double V = ship_speed_mps, g = options.gravity_mps2, rho = input.water_density_kgpm3;
   const double L = h.length, B = h.beam, T = h.draught;
   const double dynamic_pressure = 0.5 * rho * V * V;
@@ -493,6 +513,8 @@ HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double
   }
   return r;
 }
+
+}  // namespace
 
 HoltropMennenInput MakeHoltropMennenInput(const HullParticulars& hull,
                                           const LoadingCondition& condition) {
@@ -688,11 +710,21 @@ Grid MakeGrid(const HullParticulars& hull, const HoltropMennenTableOptions& opti
   return g;
 }
 
-// Evaluates fn(result, speed) on the grid; node 0 (speed 0) takes the value of node 1.
-template <typename Fn>
-std::vector<double> Tabulate(const HullParticulars& hull, const HoltropMennenTableOptions& options,
-                             const Grid& g, Fn fn) {
-  std::vector<double> values(static_cast<std::size_t>(g.speed_nodes) * g.displacement_nodes);
+// HM at every grid node: the hull's coefficients once per displacement node, the speed terms
+// once per node (the same values as ComputeHoltropMennen node by node); node 0 (speed 0) takes
+// the values of node 1.
+HoltropMennenTabulation Tabulate(const HullParticulars& hull,
+                                 const HoltropMennenTableOptions& options, const Grid& g) {
+  HoltropMennenTabulation t;
+  t.speed_step_mps = g.speed_step;
+  t.speed_nodes = g.speed_nodes;
+  t.displacement_nodes = g.displacement_nodes;
+  t.min_displacement_t = g.min_displacement;
+  t.max_displacement_t = g.max_displacement;
+  const std::size_t size = static_cast<std::size_t>(g.speed_nodes) * g.displacement_nodes;
+  t.resistance_per_speed2.resize(size);
+  t.wake_fraction.resize(size);
+  t.thrust_deduction.resize(size);
   for (int d = 0; d < g.displacement_nodes; ++d) {
     const double displacement =
         g.displacement_nodes == 1
@@ -700,14 +732,21 @@ std::vector<double> Tabulate(const HullParticulars& hull, const HoltropMennenTab
             : g.min_displacement + (g.max_displacement - g.min_displacement) * d /
                                        (g.displacement_nodes - 1);
     const HoltropMennenInput input = MakeHoltropMennenInput(hull, hull.AtDisplacement(displacement));
-    double* column = values.data() + static_cast<std::size_t>(d) * g.speed_nodes;
+    CheckHoltropMennenArguments(input, options.method);
+    const HullCoefficients coefficients = ComputeHullCoefficients(input, options.method);
+    const std::size_t column = static_cast<std::size_t>(d) * g.speed_nodes;
     for (int i = 1; i < g.speed_nodes; ++i) {
-      const double speed = g.speed_step * i;
-      column[i] = fn(ComputeHoltropMennen(input, speed, options.method), speed);
+      const double speed = g.speed_step * i;  // > 0: the options' step is positive
+      const HoltropMennenResult r = EvaluateAtSpeed(input, coefficients, speed, options.method);
+      t.resistance_per_speed2[column + i] = r.total_n / (speed * speed);
+      t.wake_fraction[column + i] = r.wake_fraction;
+      t.thrust_deduction[column + i] = r.thrust_deduction;
     }
-    column[0] = column[1];
+    t.resistance_per_speed2[column] = t.resistance_per_speed2[column + 1];
+    t.wake_fraction[column] = t.wake_fraction[column + 1];
+    t.thrust_deduction[column] = t.thrust_deduction[column + 1];
   }
-  return values;
+  return t;
 }
 
 void CheckRange(const char* what, double speed_mps, double max_speed_mps, double displacement_t,
@@ -728,17 +767,21 @@ void CheckRange(const char* what, double speed_mps, double max_speed_mps, double
 
 }  // namespace
 
-HoltropMennenResistance::HoltropMennenResistance(const HullParticulars& hull,
-                                                 const HoltropMennenTableOptions& options) {
-  const Grid g = MakeGrid(hull, options, "HoltropMennenResistance");
-  min_displacement_t_ = g.min_displacement;
-  max_displacement_t_ = g.max_displacement;
-  table_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g, [](const HoltropMennenResult& r, double speed) {
-        return r.total_n / (speed * speed);
-      }));
+HoltropMennenTabulation TabulateHoltropMennen(const HullParticulars& hull,
+                                              const HoltropMennenTableOptions& options) {
+  return Tabulate(hull, options, MakeGrid(hull, options, "Holtrop-Mennen tables"));
 }
+
+HoltropMennenResistance::HoltropMennenResistance(const HullParticulars& hull,
+                                                 const HoltropMennenTableOptions& options)
+    : HoltropMennenResistance(
+          Tabulate(hull, options, MakeGrid(hull, options, "HoltropMennenResistance"))) {}
+
+HoltropMennenResistance::HoltropMennenResistance(const HoltropMennenTabulation& t)
+    : min_displacement_t_(t.min_displacement_t),
+      max_displacement_t_(t.max_displacement_t),
+      table_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t, t.max_displacement_t,
+             t.displacement_nodes, t.resistance_per_speed2) {}
 
 double HoltropMennenResistance::Resistance(double ship_speed_mps, double displacement_t) const {
   CheckRange("HoltropMennenResistance", ship_speed_mps, table_.max_speed_mps(), displacement_t,
@@ -749,19 +792,17 @@ double HoltropMennenResistance::Resistance(double ship_speed_mps, double displac
 }
 
 HoltropMennenPropulsionFactors::HoltropMennenPropulsionFactors(
-    const HullParticulars& hull, const HoltropMennenTableOptions& options) {
-  const Grid g = MakeGrid(hull, options, "HoltropMennenPropulsionFactors");
-  min_displacement_t_ = g.min_displacement;
-  max_displacement_t_ = g.max_displacement;
-  wake_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g,
-               [](const HoltropMennenResult& r, double) { return r.wake_fraction; }));
-  thrust_deduction_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g,
-               [](const HoltropMennenResult& r, double) { return r.thrust_deduction; }));
-}
+    const HullParticulars& hull, const HoltropMennenTableOptions& options)
+    : HoltropMennenPropulsionFactors(
+          Tabulate(hull, options, MakeGrid(hull, options, "HoltropMennenPropulsionFactors"))) {}
+
+HoltropMennenPropulsionFactors::HoltropMennenPropulsionFactors(const HoltropMennenTabulation& t)
+    : min_displacement_t_(t.min_displacement_t),
+      max_displacement_t_(t.max_displacement_t),
+      wake_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t, t.max_displacement_t,
+            t.displacement_nodes, t.wake_fraction),
+      thrust_deduction_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t,
+                        t.max_displacement_t, t.displacement_nodes, t.thrust_deduction) {}
 
 void HoltropMennenPropulsionFactors::Check(double ship_speed_mps, double displacement_t) const {
   CheckRange("HoltropMennenPropulsionFactors", ship_speed_mps, wake_.max_speed_mps(),

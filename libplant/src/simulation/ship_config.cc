@@ -380,15 +380,26 @@ std::unique_ptr<Ship> BuildShip(const ShipConfig& config, std::optional<double> 
   HoltropMennenTableOptions table;
   table.max_speed_mps = config.hull_table_max_speed_mps;
   std::shared_ptr<const ResistanceModel> resistance = overrides.resistance;
-  if (!resistance && config.resistance_kind == ResistanceModelKind::kHoltropMennen) {
+  std::shared_ptr<const PropulsionFactors> factors = overrides.propulsion_factors;
+  const bool hm_resistance =
+      !resistance && config.resistance_kind == ResistanceModelKind::kHoltropMennen;
+  const bool hm_factors =
+      !factors && config.factors_kind == PropulsionFactorsKind::kHoltropMennen;
+  if (hm_resistance && hm_factors) {
+    // One Holtrop-Mennen evaluation per table node for R, w and t (the same tables as built
+    // separately): most of the cost of building a ship.
+    const HoltropMennenTabulation tabulation = TabulateHoltropMennen(config.hull, table);
+    resistance = std::make_shared<HoltropMennenResistance>(tabulation);
+    factors = std::make_shared<HoltropMennenPropulsionFactors>(tabulation);
+  } else if (hm_resistance) {
     resistance = std::make_shared<HoltropMennenResistance>(config.hull, table);
-  } else if (!resistance) {
+  } else if (hm_factors) {
+    factors = std::make_shared<HoltropMennenPropulsionFactors>(config.hull, table);
+  }
+  if (!resistance) {
     resistance = std::make_shared<ConventionalResistance>(config.conventional_resistance);
   }
-  std::shared_ptr<const PropulsionFactors> factors = overrides.propulsion_factors;
-  if (!factors && config.factors_kind == PropulsionFactorsKind::kHoltropMennen) {
-    factors = std::make_shared<HoltropMennenPropulsionFactors>(config.hull, table);
-  } else if (!factors) {
+  if (!factors) {
     factors = std::make_shared<FixedPropulsionFactors>(config.fixed_wake_fraction,
                                                        config.fixed_thrust_deduction);
   }

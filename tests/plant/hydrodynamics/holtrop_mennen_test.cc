@@ -468,4 +468,51 @@ TEST(HoltropMennen, TabulatedPropulsionFactorsFollowDirectEvaluation) {
 }
 
 }  // namespace
+// The shared tabulation (one HM evaluation per node for R, w and t) must give exactly the values
+// of ComputeHoltropMennen at each node, so that a ship built from it simulates bit for bit as
+// one built from separate tables.
+TEST(HoltropMennen, SharedTabulationHoldsExactlyTheDirectValuesAtEveryNode) {
+  const HullParticulars hull = Ferry();
+  const HoltropMennenTableOptions options = FerryTableOptions();
+  const HoltropMennenTabulation t = TabulateHoltropMennen(hull, options);
+  ASSERT_GE(t.speed_nodes, 2);
+  ASSERT_EQ(t.displacement_nodes, options.displacement_nodes);
+  EXPECT_EQ(t.min_displacement_t, hull.min_displacement_t());
+  EXPECT_EQ(t.max_displacement_t, hull.max_displacement_t());
+  const std::size_t size = static_cast<std::size_t>(t.speed_nodes) * t.displacement_nodes;
+  ASSERT_EQ(t.resistance_per_speed2.size(), size);
+  ASSERT_EQ(t.wake_fraction.size(), size);
+  ASSERT_EQ(t.thrust_deduction.size(), size);
+  for (int d : {0, 7, t.displacement_nodes - 1}) {
+    const double m = t.min_displacement_t +
+                     (t.max_displacement_t - t.min_displacement_t) * d / (t.displacement_nodes - 1);
+    const HoltropMennenInput input = MakeHoltropMennenInput(hull, hull.AtDisplacement(m));
+    for (int i : {1, 2, 37, t.speed_nodes - 1}) {
+      const double u = t.speed_step_mps * i;
+      const HoltropMennenResult direct = ComputeHoltropMennen(input, u, options.method);
+      const std::size_t k = static_cast<std::size_t>(d) * t.speed_nodes + i;
+      EXPECT_EQ(t.resistance_per_speed2[k], direct.total_n / (u * u)) << d << " " << i;
+      EXPECT_EQ(t.wake_fraction[k], direct.wake_fraction) << d << " " << i;
+      EXPECT_EQ(t.thrust_deduction[k], direct.thrust_deduction) << d << " " << i;
+    }
+    const std::size_t column = static_cast<std::size_t>(d) * t.speed_nodes;  // speed 0 = node 1
+    EXPECT_EQ(t.resistance_per_speed2[column], t.resistance_per_speed2[column + 1]);
+    EXPECT_EQ(t.wake_fraction[column], t.wake_fraction[column + 1]);
+    EXPECT_EQ(t.thrust_deduction[column], t.thrust_deduction[column + 1]);
+  }
+  const HoltropMennenResistance shared_r(t), own_r(hull, options);
+  const HoltropMennenPropulsionFactors shared_f(t), own_f(hull, options);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> speed(-12.0, 12.0), mass(16500.0, 23500.0);
+  for (int k = 0; k < 200; ++k) {
+    const double u = speed(rng), m = mass(rng);
+    EXPECT_EQ(shared_r.Resistance(u, m), own_r.Resistance(u, m)) << u << " " << m;
+    EXPECT_EQ(shared_f.WakeFraction(u, m), own_f.WakeFraction(u, m)) << u << " " << m;
+    EXPECT_EQ(shared_f.ThrustDeduction(u, m), own_f.ThrustDeduction(u, m)) << u << " " << m;
+  }
+  HoltropMennenTableOptions bad = options;
+  bad.displacement_nodes = 1;
+  EXPECT_THROW(TabulateHoltropMennen(hull, bad), InputError);
+}
+
 }  // namespace propsense::plant

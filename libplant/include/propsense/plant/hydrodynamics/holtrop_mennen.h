@@ -181,6 +181,21 @@ class SpeedDisplacementTable {
   std::vector<double> values_, slopes_;
 };
 
+// HM evaluated once at every node of the table grid of the options: R_T/u^2, w and t (node 0,
+// speed 0, takes the values of node 1). The resistance and the propulsion factors built from
+// one tabulation are the same tables as those built from the hull and the options (the same
+// ComputeHoltropMennen values), for one evaluation per node instead of three.
+struct HoltropMennenTabulation {
+  double speed_step_mps = 0.0;
+  int speed_nodes = 0, displacement_nodes = 0;
+  double min_displacement_t = 0.0, max_displacement_t = 0.0;
+  // values[d * speed_nodes + i] at speed i * speed_step_mps, displacement node d
+  std::vector<double> resistance_per_speed2, wake_fraction, thrust_deduction;
+};
+// Throws InputError if the hull or the options are invalid.
+HoltropMennenTabulation TabulateHoltropMennen(const HullParticulars& hull,
+                                              const HoltropMennenTableOptions& options);
+
 // R_T of HM tabulated at construction over speed and displacement (SpeedDisplacementTable of
 // R/u^2, which is nearly constant; below the first nonzero speed node R/u^2 is held).
 // Accuracy (tested against direct evaluation, default options, ferry of domain.md 5.3):
@@ -192,6 +207,7 @@ class HoltropMennenResistance final : public ResistanceModel {
  public:
   // Throws InputError if the hull or the options are invalid.
   HoltropMennenResistance(const HullParticulars& hull, const HoltropMennenTableOptions& options);
+  explicit HoltropMennenResistance(const HoltropMennenTabulation& tabulation);
   double Resistance(double ship_speed_mps, double displacement_t) const override;
   double max_speed_mps() const { return table_.max_speed_mps(); }
 
@@ -207,6 +223,7 @@ class HoltropMennenPropulsionFactors final : public PropulsionFactors {
  public:
   HoltropMennenPropulsionFactors(const HullParticulars& hull,
                                  const HoltropMennenTableOptions& options);
+  explicit HoltropMennenPropulsionFactors(const HoltropMennenTabulation& tabulation);
   double WakeFraction(double ship_speed_mps, double displacement_t) const override;
   double ThrustDeduction(double ship_speed_mps, double displacement_t) const override;
 
