@@ -1,6 +1,8 @@
 #include "propsense/plant/control/efficiency_optimiser.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <nlopt.hpp>
@@ -12,53 +14,67 @@ namespace propsense::plant {
 namespace {
 
 struct Problem {
-  const PropulsionPlant* plant;
-  double speed_mps;
-  double displacement_t;
-  double resistance_n;
-  double fuel_scale_kgps;
-  double max_load_ratio;
+  const PropulsionPlant* plant = nullptr;
+  double speed_mps = 0.0;
+  double displacement_t = 0.0;
+  double resistance_n = 0.0;
+  double fuel_scale_kgps = 1.0;
+  double max_load_ratio = 1.0;
   int evaluations = 0;
+  // The last steady point evaluated: COBYLA asks for the objective and both constraints at the
+  // same (n, P/D), and Steady is a pure function of it, so one evaluation serves all three.
+  bool has_last = false;
+  double last_n = 0.0, last_pitch = 0.0;
+  PropulsionPlant::SteadyPoint last;
 };
 
 PropulsionPlant::SteadyPoint Evaluate(const Problem& p, double n, double pitch) {
   return p.plant->Steady(n, pitch, p.speed_mps, p.displacement_t, PlantFaultValues{});
 }
 
+// Same bits, not only equal values: -0.0 == 0.0, yet Steady need not give the same result.
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+const PropulsionPlant::SteadyPoint& EvaluateOnce(Problem* p, double n, double pitch) {
+  if (!p->has_last || !SameBits(n, p->last_n) || !SameBits(pitch, p->last_pitch)) {
+    p->last = Evaluate(*p, n, pitch);
+    p->last_n = n;
+    p->last_pitch = pitch;
+    p->has_last = true;
+  }
+  return p->last;
+}
+
 double Objective(unsigned /*size*/, const double* x, double* gradient, void* data) {
   auto* p = static_cast<Problem*>(data);
   ++p->evaluations;
   if (gradient != nullptr) return std::numeric_limits<double>::quiet_NaN();
-  return Evaluate(*p, x[0], x[1]).outputs.total_fuel_flow_kgps / p->fuel_scale_kgps;
+  return EvaluateOnce(p, x[0], x[1]).outputs.total_fuel_flow_kgps / p->fuel_scale_kgps;
 }
 
 double ThrustBalance(unsigned /*size*/, const double* x, double* /*gradient*/, void* data) {
-  const auto* p = static_cast<const Problem*>(data);
-  return Evaluate(*p, x[0], x[1]).net_force_n / p->resistance_n;
+  auto* p = static_cast<Problem*>(data);
+  return EvaluateOnce(p, x[0], x[1]).net_force_n / p->resistance_n;
 }
 
 double TorqueMargin(unsigned /*size*/, const double* x, double* /*gradient*/, void* data) {
-  const auto* p = static_cast<const Problem*>(data);
-  const PlantOutputs o = Evaluate(*p, x[0], x[1]).outputs;
+  auto* p = static_cast<Problem*>(data);
+  const PlantOutputs& o = EvaluateOnce(p, x[0], x[1]).outputs;
   // <= 0 inside the envelope less the margin
   return o.engine_torque_nm / o.torque_limit_nm - p->max_load_ratio;
 }
 
 // Pitch that balances thrust at shaft speed n (bisection; thrust grows with pitch), or NaN.
 double BalancingPitch(const Problem& p, double n, double lo, double hi) {
-  double f_lo = Evaluate(p, n, lo).net_force_n;
-  double f_hi = Evaluate(p, n, hi).net_force_n;
-  if (f_lo > 0.0 || f_hi < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  auto net_force = [&p, n](double pitch) {
+    return p.plant->SteadyNetForce(n, pitch, p.speed_mps, p.displacement_t, PlantFaultValues{});
+  };
+  if (net_force(lo) > 0.0 || net_force(hi) < 0.0) return std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
-    const double f = Evaluate(p, n, mid).net_force_n;
-    if (f < 0.0) {
-      lo = mid;
-      f_lo = f;
-    } else {
-      hi = mid;
-      f_hi = f;
-    }
+    (net_force(mid) < 0.0 ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -103,9 +119,13 @@ OperatingPoint OptimiseOperatingPoint(const PropulsionPlant& plant, double ship_
   std::string error;
   if (!options.IsValid(&error)) throw InputError("efficiency optimiser: " + error);
   if (!(ship_speed_mps > 0.0)) throw InputError("efficiency optimiser: ship speed must be > 0");
-  Problem p{&plant, ship_speed_mps, displacement_t,
-            plant.ship().Resistance(ship_speed_mps, displacement_t, 0.0), 1.0,
-            options.max_load_ratio};
+  Problem p;
+  p.plant = &plant;
+  p.speed_mps = ship_speed_mps;
+  p.displacement_t = displacement_t;
+  p.resistance_n = plant.ship().Resistance(ship_speed_mps, displacement_t, 0.0);
+  p.fuel_scale_kgps = 1.0;
+  p.max_load_ratio = options.max_load_ratio;
 
   // Starting point: along a grid of shaft speeds, the thrust-balancing pitch with least fuel.
   double best_n = std::numeric_limits<double>::quiet_NaN(), best_pitch = best_n;

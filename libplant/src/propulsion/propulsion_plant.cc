@@ -107,15 +107,28 @@ void PropulsionPlant::Project(PlantState* x) const {
   (*x)[kPitchRatioState] = actuator_.ClampPitch((*x)[kPitchRatioState]);
 }
 
+double PropulsionPlant::NetForce(const PropellerForces& prop, double ship_speed_mps,
+                                 double displacement_t, const PlantFaultValues& faults) const {
+  // Seed eq. 15 at du/dt = 0 without T_ext: N (1 - t) T - R(u).
+  const double t = ship_.ThrustDeduction(ship_speed_mps, displacement_t);
+  return (1.0 - t) * propeller_count() * prop.thrust_n -
+         ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+}
+
+double PropulsionPlant::SteadyNetForce(double shaft_speed_rps, double pitch_ratio,
+                                       double ship_speed_mps, double displacement_t,
+                                       const PlantFaultValues& faults) const {
+  return NetForce(PropellerAt(shaft_speed_rps, ship_speed_mps, pitch_ratio, displacement_t, faults),
+                  ship_speed_mps, displacement_t, faults);
+}
+
 PropulsionPlant::SteadyPoint PropulsionPlant::Steady(double shaft_speed_rps, double pitch_ratio,
                                                      double ship_speed_mps, double displacement_t,
                                                      const PlantFaultValues& faults) const {
   SteadyPoint s;
   const PropellerForces prop =
       PropellerAt(shaft_speed_rps, ship_speed_mps, pitch_ratio, displacement_t, faults);
-  const double t = ship_.ThrustDeduction(ship_speed_mps, displacement_t);
-  s.net_force_n = (1.0 - t) * propeller_count() * prop.thrust_n -
-                  ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+  s.net_force_n = NetForce(prop, ship_speed_mps, displacement_t, faults);
   // Seed eq. 9 at dn/dt = 0: i Q_eng = Q_prop + Q_f.
   s.engine_torque_nm =
       (prop.torque_nm + shaft_.FrictionTorque(shaft_speed_rps)) / shaft_.parameters().gear_ratio;

@@ -145,8 +145,7 @@ SteadyState SteadyStateAtSetpoints(const Ship& ship, const ShipConfig& config,
   const double pitch = plant.actuator().ClampPitch(setpoints.pitch_ratio);
   s.setpoints.pitch_ratio = pitch;
   auto net = [&](double u) {
-    return plant.Steady(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults)
-               .net_force_n +
+    return plant.SteadyNetForce(setpoints.shaft_speed_rps, pitch, u, displacement_t, no_faults) +
            external_force_n;
   };
   double lo = 0.0, hi = config.hull_table_max_speed_mps;

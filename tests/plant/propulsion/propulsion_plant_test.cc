@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -66,6 +67,32 @@ TEST(PropulsionPlant, SteadyStateBalancesForceAndTorque) {
               1e-6 * o.hull_resistance_n);
   EXPECT_NEAR(o.shaft_torque_nm, o.propeller_torque_nm + o.friction_torque_nm,
               1e-9 * o.shaft_torque_nm);
+}
+
+// The searches (trim, optimiser) use SteadyNetForce in place of Steady(...).net_force_n; the
+// simulated runs stay bit for bit the same only if the two are the same number, and the value
+// is the force balance of the outputs (thrust (1 - t) N - R).
+TEST(PropulsionPlant, SteadyNetForceIsExactlyTheSteadyPointsNetForce) {
+  const PropulsionPlant plant = testing::FerryTestPlant();
+  PlantFaultValues faulty;
+  faulty.added_resistance_fraction = 0.2;
+  faulty.thrust_coefficient_factor = 0.92;
+  faulty.torque_coefficient_factor = 1.04;
+  for (const PlantFaultValues& faults : {PlantFaultValues{}, faulty}) {
+    for (double n : {0.0, 0.7, 2.0, 2.6}) {
+      for (double pitch : {0.0, 0.3, 0.8, 1.3}) {
+        for (double u : {0.0, 3.0, 8.5, 11.0}) {
+          const PropulsionPlant::SteadyPoint s = plant.Steady(n, pitch, u, 23500.0, faults);
+          EXPECT_EQ(plant.SteadyNetForce(n, pitch, u, 23500.0, faults), s.net_force_n)
+              << n << " " << pitch << " " << u;
+          const PlantOutputs& o = s.outputs;
+          EXPECT_NEAR(s.net_force_n,
+                      o.total_thrust_n * (1.0 - o.thrust_deduction) - o.hull_resistance_n,
+                      1e-9 * (std::abs(o.hull_resistance_n) + std::abs(o.total_thrust_n)) + 1e-9);
+        }
+      }
+    }
+  }
 }
 
 TEST(PropulsionPlant, MoreFuelAcceleratesShaftAndMorePitchAcceleratesShip) {

@@ -109,8 +109,16 @@ class PropulsionPlant {
   };
   SteadyPoint Steady(double shaft_speed_rps, double pitch_ratio, double ship_speed_mps,
                      double displacement_t, const PlantFaultValues& faults) const;
+  // Steady(...).net_force_n alone (the same value), without the outputs: for searches on the
+  // thrust balance (the trim's bisection on speed, the optimiser's on pitch), where the
+  // outputs would cost a second propeller evaluation per step.
+  double SteadyNetForce(double shaft_speed_rps, double pitch_ratio, double ship_speed_mps,
+                        double displacement_t, const PlantFaultValues& faults) const;
 
  private:
+  // N (1 - t) T - R at ship speed u for one propeller's forces (Steady's net force).
+  double NetForce(const PropellerForces& prop, double ship_speed_mps, double displacement_t,
+                  const PlantFaultValues& faults) const;
   PitchActuator actuator_;
   DieselEngine engine_;
   Shaft shaft_;
