@@ -68,13 +68,23 @@ double TorqueMargin(unsigned /*size*/, const double* x, double* /*gradient*/, vo
 
 // Pitch that balances thrust at shaft speed n (bisection; thrust grows with pitch), or NaN.
 double BalancingPitch(const Problem& p, double n, double lo, double hi) {
-  auto net_force = [&p, n](double pitch) {
-    return p.plant->SteadyNetForce(n, pitch, p.speed_mps, p.displacement_t, PlantFaultValues{});
-  };
-  if (net_force(lo) > 0.0 || net_force(hi) < 0.0) return std::numeric_limits<double>::quiet_NaN();
+  const PropulsionPlant::PitchSearch search =
+      p.plant->PitchSearchAt(n, p.speed_mps, p.displacement_t, PlantFaultValues{});
+  double f_lo = search.NetForce(lo);
+  if (f_lo > 0.0 || search.NetForce(hi) < 0.0) return std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (net_force(mid) < 0.0 ? lo : hi) = mid;
+    // Once lo and hi are neighbouring doubles the midpoint rounds to one of them, whose force
+    // is known (f(hi) >= 0 always; f(lo) is f_lo): the same step without evaluating it again.
+    // From there on the bracket stays as it is.
+    const double f = mid == hi ? 0.0 : (mid == lo ? f_lo : search.NetForce(mid));
+    if (f < 0.0) {
+      lo = mid;
+      f_lo = f;
+    } else {
+      hi = mid;
+    }
+    if (mid == lo && mid == hi) break;  // collapsed: every further step leaves it so
   }
   return 0.5 * (lo + hi);
 }

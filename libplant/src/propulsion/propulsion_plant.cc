@@ -122,6 +122,30 @@ double PropulsionPlant::SteadyNetForce(double shaft_speed_rps, double pitch_rati
                   ship_speed_mps, displacement_t, faults);
 }
 
+PropulsionPlant::PitchSearch PropulsionPlant::PitchSearchAt(double shaft_speed_rps,
+                                                          double ship_speed_mps,
+                                                          double displacement_t,
+                                                          const PlantFaultValues& faults) const {
+  // The factors of NetForce(PropellerAt(...)) that do not depend on the pitch, each computed
+  // as there (the same operations in the same order).
+  PitchSearch s;
+  s.propeller_ = propeller_.get();
+  s.shaft_speed_rps_ = shaft_speed_rps;
+  s.advance_speed_mps_ = ship_.AdvanceSpeed(ship_speed_mps, displacement_t);
+  s.thrust_factor_ = faults.thrust_coefficient_factor;
+  s.thrust_share_ = (1.0 - ship_.ThrustDeduction(ship_speed_mps, displacement_t)) * propeller_count();
+  s.resistance_n_ =
+      ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+  return s;
+}
+
+double PropulsionPlant::PitchSearch::NetForce(double pitch_ratio) const {
+  const double thrust_n =
+      propeller_->Evaluate(shaft_speed_rps_, advance_speed_mps_, pitch_ratio).thrust_n *
+      thrust_factor_;
+  return thrust_share_ * thrust_n - resistance_n_;
+}
+
 PropulsionPlant::SteadyPoint PropulsionPlant::Steady(double shaft_speed_rps, double pitch_ratio,
                                                      double ship_speed_mps, double displacement_t,
                                                      const PlantFaultValues& faults) const {

@@ -69,10 +69,11 @@ TEST(PropulsionPlant, SteadyStateBalancesForceAndTorque) {
               1e-9 * o.shaft_torque_nm);
 }
 
-// The searches (trim, optimiser) use SteadyNetForce in place of Steady(...).net_force_n; the
+// The searches (trim, optimiser) use SteadyNetForce and PitchSearch in place of
+// Steady(...).net_force_n; the
 // simulated runs stay bit for bit the same only if the two are the same number, and the value
 // is the force balance of the outputs (thrust (1 - t) N - R).
-TEST(PropulsionPlant, SteadyNetForceIsExactlyTheSteadyPointsNetForce) {
+TEST(PropulsionPlant, SteadyNetForceAndPitchSearchAreExactlyTheSteadyPointsNetForce) {
   const PropulsionPlant plant = testing::FerryTestPlant();
   PlantFaultValues faulty;
   faulty.added_resistance_fraction = 0.2;
@@ -84,6 +85,8 @@ TEST(PropulsionPlant, SteadyNetForceIsExactlyTheSteadyPointsNetForce) {
         for (double u : {0.0, 3.0, 8.5, 11.0}) {
           const PropulsionPlant::SteadyPoint s = plant.Steady(n, pitch, u, 23500.0, faults);
           EXPECT_EQ(plant.SteadyNetForce(n, pitch, u, 23500.0, faults), s.net_force_n)
+              << n << " " << pitch << " " << u;
+          EXPECT_EQ(plant.PitchSearchAt(n, u, 23500.0, faults).NetForce(pitch), s.net_force_n)
               << n << " " << pitch << " " << u;
           const PlantOutputs& o = s.outputs;
           EXPECT_NEAR(s.net_force_n,

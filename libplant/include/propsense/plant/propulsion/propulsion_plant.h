@@ -114,6 +114,22 @@ class PropulsionPlant {
   // outputs would cost a second propeller evaluation per step.
   double SteadyNetForce(double shaft_speed_rps, double pitch_ratio, double ship_speed_mps,
                         double displacement_t, const PlantFaultValues& faults) const;
+  // The same net force at fixed (n, u) as a function of the pitch, for a search on pitch (the
+  // optimiser's thrust-balancing bisection): w, t and R are evaluated once, then one propeller
+  // evaluation per pitch. NetForce(pitch) == SteadyNetForce(n, pitch, u, ...) bit for bit.
+  class PitchSearch {
+   public:
+    double NetForce(double pitch_ratio) const;
+
+   private:
+    friend class PropulsionPlant;
+    const PropellerModel* propeller_ = nullptr;
+    double shaft_speed_rps_ = 0.0, advance_speed_mps_ = 0.0, thrust_factor_ = 1.0;
+    double thrust_share_ = 0.0;  // (1 - t) N
+    double resistance_n_ = 0.0;  // R (1 + added resistance)
+  };
+  PitchSearch PitchSearchAt(double shaft_speed_rps, double ship_speed_mps, double displacement_t,
+                            const PlantFaultValues& faults) const;
 
  private:
   // N (1 - t) T - R at ship speed u for one propeller's forces (Steady's net force).
