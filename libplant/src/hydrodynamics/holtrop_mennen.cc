@@ -32,6 +32,11 @@ struct HullCoefficients {
   double m1, m3, lambda;
   double form_factor;
   double bulb_emergence;
+  // Speed-independent factors of the speed-dependent terms, computed here once per hull (a
+  // table evaluates the speed terms at every node): the bulb's 0.11 exp(-3 P_B^-2) and
+  // A_BT^1.5, c4 and the correlation allowance C_A.
+  double bulb_resistance_scale, bulb_area_power;
+  double c4, correlation_allowance;
 };
 
 double DraughtMean(const HoltropMennenInput& in) {
@@ -110,9 +115,14 @@ HullCoefficients ComputeHullCoefficients(const HoltropMennenInput& in,
            (B * T * (0.31 * std::sqrt(abt) + h.draught_fore - in.bulb_centre_height_m));
     // P_B = 0.56 sqrt(A_BT) / (T_F - 1.5 h_B)  (HM 1982)
     h.bulb_emergence = 0.56 * std::sqrt(abt) / (h.draught_fore - 1.5 * in.bulb_centre_height_m);
+    // The factors of R_B that do not depend on speed, as in EvaluateAtSpeed's R_B (HM 1982).
+    h.bulb_resistance_scale = 0.11 * std::exp(-3.0 / (h.bulb_emergence * h.bulb_emergence));
+    h.bulb_area_power = std::pow(abt, 1.5);
   } else {
     h.c3 = 0.0;
     h.bulb_emergence = 0.0;
+    h.bulb_resistance_scale = 0.0;  // no bulb: R_B is not evaluated
+    h.bulb_area_power = 0.0;
   }
   h.c2 = std::exp(-1.89 * std::sqrt(h.c3));  // c2 = exp(-1.89 sqrt(c3))  (HM 1982)
   h.c5 = 1.0 - 0.8 * in.transom_area_m2 / (B * T * h.cm);  // c5 = 1 - 0.8 A_T/(B T C_M) (HM 1982)
@@ -140,6 +150,21 @@ HullCoefficients ComputeHullCoefficients(const HoltropMennenInput& in,
   h.c17 = 6919.3 * std::pow(h.cm, -1.3346) * std::pow(h.volume / (L * L * L), 2.00977) *
           std::pow(L / B - 2.0, 1.40692);
   h.m3 = -7.2035 * std::pow(B / L, 0.326869) * std::pow(T / B, 0.605375);  // m3 (H 1984)
+
+  // Correlation allowance (no speed in it).
+  // c4 = T_F/L for T_F/L <= 0.04, else 0.04  (HM 1982)
+  h.c4 = h.draught_fore / L <= 0.04 ? h.draught_fore / L : 0.04;
+  if (in.correlation_allowance) {
+    h.correlation_allowance = *in.correlation_allowance;
+  } else {
+    // C_A = 0.006 (L+100)^-0.16 - 0.00205 + 0.003 sqrt(L/7.5) C_B^4 c2 (0.04 - c4)  (HM 1982)
+    h.correlation_allowance = 0.006 * std::pow(L + 100.0, -0.16) - 0.00205 +
+                              0.003 * std::sqrt(L / 7.5) * std::pow(h.cb, 4) * h.c2 * (0.04 - h.c4);
+  }
+  if (in.hull_roughness_m && *in.hull_roughness_m > 150e-6) {
+    // dC_A = (0.105 k_s^(1/3) - 0.005579) / L^(1/3) for k_s > 150 um (HM 1982, via FreeShip)
+    h.correlation_allowance += (0.105 * std::cbrt(*in.hull_roughness_m) - 0.005579) / std::cbrt(L);
+  }
   return h;
 }
 
@@ -408,8 +433,8 @@ HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullC
                       0.15 * V * V);
     const double fni = r.bulb_froude_number;
     // R_B = 0.11 exp(-3 P_B^-2) Fn_i^3 A_BT^1.5 rho g / (1 + Fn_i^2)  (HM 1982)
-    r.bulb_n = 0.11 * std::exp(-3.0 / (h.bulb_emergence * h.bulb_emergence)) * fni * fni * fni *
-               std::pow(abt, 1.5) * rho * g / (1.0 + fni * fni);
+    r.bulb_n = h.bulb_resistance_scale * fni * fni * fni * h.bulb_area_power * rho * g /
+               (1.0 + fni * fni);
   }
   if (input.transom_area_m2 > 0.0) {
     const double at = input.transom_area_m2;
@@ -420,20 +445,8 @@ HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullC
     r.transom_n = dynamic_pressure * at * r.c6;  // R_TR = 1/2 rho V^2 A_T c6  (HM 1982)
   }
 
-  // c4 = T_F/L for T_F/L <= 0.04, else 0.04  (HM 1982)
-  r.c4 = h.draught_fore / L <= 0.04 ? h.draught_fore / L : 0.04;
-  if (input.correlation_allowance) {
-    r.correlation_allowance = *input.correlation_allowance;
-  } else {
-    // C_A = 0.006 (L+100)^-0.16 - 0.00205 + 0.003 sqrt(L/7.5) C_B^4 c2 (0.04 - c4)  (HM 1982)
-    r.correlation_allowance = 0.006 * std::pow(L + 100.0, -0.16) - 0.00205 +
-                              0.003 * std::sqrt(L / 7.5) * std::pow(h.cb, 4) * h.c2 * (0.04 - r.c4);
-  }
-  if (input.hull_roughness_m && *input.hull_roughness_m > 150e-6) {
-    // dC_A = (0.105 k_s^(1/3) - 0.005579) / L^(1/3) for k_s > 150 um (HM 1982, via FreeShip)
-    r.correlation_allowance +=
-        (0.105 * std::cbrt(*input.hull_roughness_m) - 0.005579) / std::cbrt(L);
-  }
+  r.c4 = h.c4;
+  r.correlation_allowance = h.correlation_allowance;
   // R_A = 1/2 rho V^2 S C_A (HM 1982); optionally with S + S_APP, as the published example.
   const double correlation_area =
       h.wetted_surface + (options.correlation_area_includes_appendages ? input.appendage_area_m2 : 0.0);

@@ -30,16 +30,20 @@ HullSpeedTable::HullSpeedTable(std::shared_ptr<const ResistanceModel> resistance
                       factors_->WakeFraction(u, displacement_t_),
                       factors_->ThrustDeduction(u, displacement_t_)});
   }
-  for (std::size_t i = 0; i + 1 < count; ++i) {
+}
+
+double HullSpeedTable::MaxRelativeError() const {
+  double worst = 0.0;
+  for (std::size_t i = 0; i + 1 < nodes_.size(); ++i) {
     const double u = (static_cast<double>(i) + 0.5) * step_;
     if (u < 0.5) continue;
     auto rel = [](double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-12); };
-    max_relative_error_ = std::max(
-        {max_relative_error_,
-         rel(Resistance(u, displacement_t_), resistance_->Resistance(u, displacement_t_)),
+    worst = std::max(
+        {worst, rel(Resistance(u, displacement_t_), resistance_->Resistance(u, displacement_t_)),
          rel(WakeFraction(u, displacement_t_), factors_->WakeFraction(u, displacement_t_)),
          rel(ThrustDeduction(u, displacement_t_), factors_->ThrustDeduction(u, displacement_t_))});
   }
+  return worst;
 }
 
 bool HullSpeedTable::Locate(double speed_abs, std::size_t* index, double* fraction) const {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -309,10 +310,26 @@ SimulationReport RunSimulation(const Ship& ship_model, const ShipConfig& config,
 
   const double gear = plant.shaft().parameters().gear_ratio;
   RungeKutta4<PlantState> stepper;
+  // T_ext(t) and the plant faults at t are pure functions of t, remembered for the last t asked:
+  // a step samples them at t (the loop, then RK4's first stage), t + h/2 (two stages) and t + h.
+  struct TimeInputs {
+    double time_s = std::numeric_limits<double>::quiet_NaN();  // never equal: nothing yet
+    double external_force_n = 0.0;
+    PlantFaultValues faults;
+  } at_time;
+  auto time_inputs = [&](double t) -> const TimeInputs& {
+    if (!(at_time.time_s == t)) {
+      at_time.time_s = t;
+      at_time.external_force_n = scenario.external_force_n.Evaluate(t);
+      at_time.faults = faults.PlantFaults(t);
+    }
+    return at_time;
+  };
   auto system = [&](const PlantState& state, double t, PlantState* dxdt) {
+    const TimeInputs& now = time_inputs(t);
     PlantInput stage_input = input;
-    stage_input.external_force_n = scenario.external_force_n.Evaluate(t);
-    plant.Derivative(state, stage_input, faults.PlantFaults(t), t, dxdt);
+    stage_input.external_force_n = now.external_force_n;
+    plant.Derivative(state, stage_input, now.faults, t, dxdt);
   };
 
   const double window_start_s = static_cast<double>(steps) * h - kSteadyWindow_s;
@@ -328,8 +345,8 @@ SimulationReport RunSimulation(const Ship& ship_model, const ShipConfig& config,
   double command = command0;
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * h;
-    input.external_force_n = scenario.external_force_n.Evaluate(t);
-    const PlantFaultValues plant_faults = faults.PlantFaults(t);
+    input.external_force_n = time_inputs(t).external_force_n;
+    const PlantFaultValues plant_faults = time_inputs(t).faults;
     if (k % sensor_every == 0) {
       sensors.Measure(SensorTruth(plant, x, input, plant_faults), faults.SensorFaults(t),
                       &measured);

@@ -52,8 +52,9 @@ class HullSpeedTable final : public ResistanceModel, public PropulsionFactors {
 
   double displacement_t() const { return displacement_t_; }
   // Largest relative difference to the wrapped models at the midpoints between nodes with
-  // u >= 0.5 m/s (computed at construction; resistance, wake and thrust deduction together).
-  double MaxRelativeError() const { return max_relative_error_; }
+  // u >= 0.5 m/s (resistance, wake and thrust deduction together). Computed on each call, not
+  // at construction: it costs as much as building the table, and a run never needs it.
+  double MaxRelativeError() const;
 
  private:
   struct Node {
@@ -66,7 +67,6 @@ class HullSpeedTable final : public ResistanceModel, public PropulsionFactors {
   double displacement_t_ = 0.0;
   double step_ = 0.0, inverse_step_ = 0.0, max_speed_ = 0.0;
   std::vector<Node> nodes_;
-  double max_relative_error_ = 0.0;
 };
 
 }  // namespace propsense::plant
