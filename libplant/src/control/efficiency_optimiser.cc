@@ -75,7 +75,7 @@ double BalancingPitch(const Problem& p, double n, double lo, double hi) {
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
     // Once lo and hi are neighbouring doubles the midpoint rounds to one of them, whose force
-    // is known (f(hi) >= 0 always; f(lo) is f_lo): the same step without evaluating it again.
+    // is known (f(hi) is never < 0; f(lo) is f_lo): the same step without evaluating it again.
     // From there on the bracket stays as it is.
     const double f = mid == hi ? 0.0 : (mid == lo ? f_lo : search.NetForce(mid));
     if (f < 0.0) {
