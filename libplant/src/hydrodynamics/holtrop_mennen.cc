@@ -32,6 +32,11 @@ struct HullCoefficients {
   double m1, m3, lambda;
   double form_factor;
   double bulb_emergence;
+  // Speed-independent factors of the speed-dependent terms, computed here once per hull (a
+  // table evaluates the speed terms at every node): the bulb's 0.11 exp(-3 P_B^-2) and
+  // A_BT^1.5, c4 and the correlation allowance C_A.
+  double bulb_resistance_scale, bulb_area_power;
+  double c4, correlation_allowance;
 };
 
 double DraughtMean(const HoltropMennenInput& in) {
@@ -110,9 +115,14 @@ HullCoefficients ComputeHullCoefficients(const HoltropMennenInput& in,
            (B * T * (0.31 * std::sqrt(abt) + h.draught_fore - in.bulb_centre_height_m));
     // P_B = 0.56 sqrt(A_BT) / (T_F - 1.5 h_B)  (HM 1982)
     h.bulb_emergence = 0.56 * std::sqrt(abt) / (h.draught_fore - 1.5 * in.bulb_centre_height_m);
+    // The factors of R_B that do not depend on speed, as in EvaluateAtSpeed's R_B (HM 1982).
+    h.bulb_resistance_scale = 0.11 * std::exp(-3.0 / (h.bulb_emergence * h.bulb_emergence));
+    h.bulb_area_power = std::pow(abt, 1.5);
   } else {
     h.c3 = 0.0;
     h.bulb_emergence = 0.0;
+    h.bulb_resistance_scale = 0.0;  // no bulb: R_B is not evaluated
+    h.bulb_area_power = 0.0;
   }
   h.c2 = std::exp(-1.89 * std::sqrt(h.c3));  // c2 = exp(-1.89 sqrt(c3))  (HM 1982)
   h.c5 = 1.0 - 0.8 * in.transom_area_m2 / (B * T * h.cm);  // c5 = 1 - 0.8 A_T/(B T C_M) (HM 1982)
@@ -140,6 +150,21 @@ HullCoefficients ComputeHullCoefficients(const HoltropMennenInput& in,
   h.c17 = 6919.3 * std::pow(h.cm, -1.3346) * std::pow(h.volume / (L * L * L), 2.00977) *
           std::pow(L / B - 2.0, 1.40692);
   h.m3 = -7.2035 * std::pow(B / L, 0.326869) * std::pow(T / B, 0.605375);  // m3 (H 1984)
+
+  // Correlation allowance (no speed in it).
+  // c4 = T_F/L for T_F/L <= 0.04, else 0.04  (HM 1982)
+  h.c4 = h.draught_fore / L <= 0.04 ? h.draught_fore / L : 0.04;
+  if (in.correlation_allowance) {
+    h.correlation_allowance = *in.correlation_allowance;
+  } else {
+    // C_A = 0.006 (L+100)^-0.16 - 0.00205 + 0.003 sqrt(L/7.5) C_B^4 c2 (0.04 - c4)  (HM 1982)
+    h.correlation_allowance = 0.006 * std::pow(L + 100.0, -0.16) - 0.00205 +
+                              0.003 * std::sqrt(L / 7.5) * std::pow(h.cb, 4) * h.c2 * (0.04 - h.c4);
+  }
+  if (in.hull_roughness_m && *in.hull_roughness_m > 150e-6) {
+    // dC_A = (0.105 k_s^(1/3) - 0.005579) / L^(1/3) for k_s > 150 um (HM 1982, via FreeShip)
+    h.correlation_allowance += (0.105 * std::cbrt(*in.hull_roughness_m) - 0.005579) / std::cbrt(L);
+  }
   return h;
 }
 
@@ -325,15 +350,35 @@ double HoltropMennenHalfEntranceAngle(const HoltropMennenInput& in) {
                                std::pow(100.0 * in.displaced_volume_m3 / (L * L * L), 0.16302));
 }
 
-HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double ship_speed_mps,
-                                         const HoltropMennenOptions& options) {
+namespace {
+
+void CheckHoltropMennenArguments(const HoltropMennenInput& input,
+                                 const HoltropMennenOptions& options) {
   std::string error;
   if (!input.IsValid(&error)) throw InputError("Holtrop-Mennen input: " + error);
   if (!options.IsValid(&error)) throw InputError("Holtrop-Mennen options: " + error);
+}
+
+// The speed-dependent part of ComputeHoltropMennen, for valid arguments and the hull's
+// coefficients (split off so that a table computes the coefficients once per loading).
+HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullCoefficients& h,
+                                    double ship_speed_mps, const HoltropMennenOptions& options);
+
+}  // namespace
+
+HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double ship_speed_mps,
+                                         const HoltropMennenOptions& options) {
+  CheckHoltropMennenArguments(input, options);
   if (!Positive(ship_speed_mps)) {
     throw InputError("Holtrop-Mennen: ship_speed_mps must be > 0, got " + Num(ship_speed_mps));
   }
-  const HullCoefficients h = ComputeHullCoefficients(input, options);
+  return EvaluateAtSpeed(input, ComputeHullCoefficients(input, options), ship_speed_mps, options);
+}
+
+namespace {
+
+HoltropMennenResult EvaluateAtSpeed(const HoltropMennenInput& input, const HullCoefficients& h,
+                                    double ship_speed_mps, const HoltropMennenOptions& options) {
   const double V = ship_speed_mps, g = options.gravity_mps2, rho = input.water_density_kgpm3;
   const double L = h.length, B = h.beam, T = h.draught;
   const double dynamic_pressure = 0.5 * rho * V * V;
@@ -388,8 +433,8 @@ HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double
                       0.15 * V * V);
     const double fni = r.bulb_froude_number;
     // R_B = 0.11 exp(-3 P_B^-2) Fn_i^3 A_BT^1.5 rho g / (1 + Fn_i^2)  (HM 1982)
-    r.bulb_n = 0.11 * std::exp(-3.0 / (h.bulb_emergence * h.bulb_emergence)) * fni * fni * fni *
-               std::pow(abt, 1.5) * rho * g / (1.0 + fni * fni);
+    r.bulb_n = h.bulb_resistance_scale * fni * fni * fni * h.bulb_area_power * rho * g /
+               (1.0 + fni * fni);
   }
   if (input.transom_area_m2 > 0.0) {
     const double at = input.transom_area_m2;
@@ -400,20 +445,8 @@ HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double
     r.transom_n = dynamic_pressure * at * r.c6;  // R_TR = 1/2 rho V^2 A_T c6  (HM 1982)
   }
 
-  // c4 = T_F/L for T_F/L <= 0.04, else 0.04  (HM 1982)
-  r.c4 = h.draught_fore / L <= 0.04 ? h.draught_fore / L : 0.04;
-  if (input.correlation_allowance) {
-    r.correlation_allowance = *input.correlation_allowance;
-  } else {
-    // C_A = 0.006 (L+100)^-0.16 - 0.00205 + 0.003 sqrt(L/7.5) C_B^4 c2 (0.04 - c4)  (HM 1982)
-    r.correlation_allowance = 0.006 * std::pow(L + 100.0, -0.16) - 0.00205 +
-                              0.003 * std::sqrt(L / 7.5) * std::pow(h.cb, 4) * h.c2 * (0.04 - r.c4);
-  }
-  if (input.hull_roughness_m && *input.hull_roughness_m > 150e-6) {
-    // dC_A = (0.105 k_s^(1/3) - 0.005579) / L^(1/3) for k_s > 150 um (HM 1982, via FreeShip)
-    r.correlation_allowance +=
-        (0.105 * std::cbrt(*input.hull_roughness_m) - 0.005579) / std::cbrt(L);
-  }
+  r.c4 = h.c4;
+  r.correlation_allowance = h.correlation_allowance;
   // R_A = 1/2 rho V^2 S C_A (HM 1982); optionally with S + S_APP, as the published example.
   const double correlation_area =
       h.wetted_surface + (options.correlation_area_includes_appendages ? input.appendage_area_m2 : 0.0);
@@ -493,6 +526,8 @@ HoltropMennenResult ComputeHoltropMennen(const HoltropMennenInput& input, double
   }
   return r;
 }
+
+}  // namespace
 
 HoltropMennenInput MakeHoltropMennenInput(const HullParticulars& hull,
                                           const LoadingCondition& condition) {
@@ -688,11 +723,21 @@ Grid MakeGrid(const HullParticulars& hull, const HoltropMennenTableOptions& opti
   return g;
 }
 
-// Evaluates fn(result, speed) on the grid; node 0 (speed 0) takes the value of node 1.
-template <typename Fn>
-std::vector<double> Tabulate(const HullParticulars& hull, const HoltropMennenTableOptions& options,
-                             const Grid& g, Fn fn) {
-  std::vector<double> values(static_cast<std::size_t>(g.speed_nodes) * g.displacement_nodes);
+// HM at every grid node: the hull's coefficients once per displacement node, the speed terms
+// once per node (the same values as ComputeHoltropMennen node by node); node 0 (speed 0) takes
+// the values of node 1.
+HoltropMennenTabulation Tabulate(const HullParticulars& hull,
+                                 const HoltropMennenTableOptions& options, const Grid& g) {
+  HoltropMennenTabulation t;
+  t.speed_step_mps = g.speed_step;
+  t.speed_nodes = g.speed_nodes;
+  t.displacement_nodes = g.displacement_nodes;
+  t.min_displacement_t = g.min_displacement;
+  t.max_displacement_t = g.max_displacement;
+  const std::size_t size = static_cast<std::size_t>(g.speed_nodes) * g.displacement_nodes;
+  t.resistance_per_speed2.resize(size);
+  t.wake_fraction.resize(size);
+  t.thrust_deduction.resize(size);
   for (int d = 0; d < g.displacement_nodes; ++d) {
     const double displacement =
         g.displacement_nodes == 1
@@ -700,14 +745,21 @@ std::vector<double> Tabulate(const HullParticulars& hull, const HoltropMennenTab
             : g.min_displacement + (g.max_displacement - g.min_displacement) * d /
                                        (g.displacement_nodes - 1);
     const HoltropMennenInput input = MakeHoltropMennenInput(hull, hull.AtDisplacement(displacement));
-    double* column = values.data() + static_cast<std::size_t>(d) * g.speed_nodes;
+    CheckHoltropMennenArguments(input, options.method);
+    const HullCoefficients coefficients = ComputeHullCoefficients(input, options.method);
+    const std::size_t column = static_cast<std::size_t>(d) * g.speed_nodes;
     for (int i = 1; i < g.speed_nodes; ++i) {
-      const double speed = g.speed_step * i;
-      column[i] = fn(ComputeHoltropMennen(input, speed, options.method), speed);
+      const double speed = g.speed_step * i;  // > 0: the options' step is positive
+      const HoltropMennenResult r = EvaluateAtSpeed(input, coefficients, speed, options.method);
+      t.resistance_per_speed2[column + i] = r.total_n / (speed * speed);
+      t.wake_fraction[column + i] = r.wake_fraction;
+      t.thrust_deduction[column + i] = r.thrust_deduction;
     }
-    column[0] = column[1];
+    t.resistance_per_speed2[column] = t.resistance_per_speed2[column + 1];
+    t.wake_fraction[column] = t.wake_fraction[column + 1];
+    t.thrust_deduction[column] = t.thrust_deduction[column + 1];
   }
-  return values;
+  return t;
 }
 
 void CheckRange(const char* what, double speed_mps, double max_speed_mps, double displacement_t,
@@ -728,17 +780,21 @@ void CheckRange(const char* what, double speed_mps, double max_speed_mps, double
 
 }  // namespace
 
-HoltropMennenResistance::HoltropMennenResistance(const HullParticulars& hull,
-                                                 const HoltropMennenTableOptions& options) {
-  const Grid g = MakeGrid(hull, options, "HoltropMennenResistance");
-  min_displacement_t_ = g.min_displacement;
-  max_displacement_t_ = g.max_displacement;
-  table_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g, [](const HoltropMennenResult& r, double speed) {
-        return r.total_n / (speed * speed);
-      }));
+HoltropMennenTabulation TabulateHoltropMennen(const HullParticulars& hull,
+                                              const HoltropMennenTableOptions& options) {
+  return Tabulate(hull, options, MakeGrid(hull, options, "Holtrop-Mennen tables"));
 }
+
+HoltropMennenResistance::HoltropMennenResistance(const HullParticulars& hull,
+                                                 const HoltropMennenTableOptions& options)
+    : HoltropMennenResistance(
+          Tabulate(hull, options, MakeGrid(hull, options, "HoltropMennenResistance"))) {}
+
+HoltropMennenResistance::HoltropMennenResistance(const HoltropMennenTabulation& t)
+    : min_displacement_t_(t.min_displacement_t),
+      max_displacement_t_(t.max_displacement_t),
+      table_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t, t.max_displacement_t,
+             t.displacement_nodes, t.resistance_per_speed2) {}
 
 double HoltropMennenResistance::Resistance(double ship_speed_mps, double displacement_t) const {
   CheckRange("HoltropMennenResistance", ship_speed_mps, table_.max_speed_mps(), displacement_t,
@@ -749,19 +805,17 @@ double HoltropMennenResistance::Resistance(double ship_speed_mps, double displac
 }
 
 HoltropMennenPropulsionFactors::HoltropMennenPropulsionFactors(
-    const HullParticulars& hull, const HoltropMennenTableOptions& options) {
-  const Grid g = MakeGrid(hull, options, "HoltropMennenPropulsionFactors");
-  min_displacement_t_ = g.min_displacement;
-  max_displacement_t_ = g.max_displacement;
-  wake_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g,
-               [](const HoltropMennenResult& r, double) { return r.wake_fraction; }));
-  thrust_deduction_ = SpeedDisplacementTable(
-      g.speed_step, g.speed_nodes, g.min_displacement, g.max_displacement, g.displacement_nodes,
-      Tabulate(hull, options, g,
-               [](const HoltropMennenResult& r, double) { return r.thrust_deduction; }));
-}
+    const HullParticulars& hull, const HoltropMennenTableOptions& options)
+    : HoltropMennenPropulsionFactors(
+          Tabulate(hull, options, MakeGrid(hull, options, "HoltropMennenPropulsionFactors"))) {}
+
+HoltropMennenPropulsionFactors::HoltropMennenPropulsionFactors(const HoltropMennenTabulation& t)
+    : min_displacement_t_(t.min_displacement_t),
+      max_displacement_t_(t.max_displacement_t),
+      wake_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t, t.max_displacement_t,
+            t.displacement_nodes, t.wake_fraction),
+      thrust_deduction_(t.speed_step_mps, t.speed_nodes, t.min_displacement_t,
+                        t.max_displacement_t, t.displacement_nodes, t.thrust_deduction) {}
 
 void HoltropMennenPropulsionFactors::Check(double ship_speed_mps, double displacement_t) const {
   CheckRange("HoltropMennenPropulsionFactors", ship_speed_mps, wake_.max_speed_mps(),

@@ -107,15 +107,52 @@ void PropulsionPlant::Project(PlantState* x) const {
   (*x)[kPitchRatioState] = actuator_.ClampPitch((*x)[kPitchRatioState]);
 }
 
+double PropulsionPlant::NetForce(const PropellerForces& prop, double ship_speed_mps,
+                                 double displacement_t, const PlantFaultValues& faults) const {
+  // Seed eq. 15 at du/dt = 0 without T_ext: N (1 - t) T - R(u).
+  const double t = ship_.ThrustDeduction(ship_speed_mps, displacement_t);
+  return (1.0 - t) * propeller_count() * prop.thrust_n -
+         ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+}
+
+double PropulsionPlant::SteadyNetForce(double shaft_speed_rps, double pitch_ratio,
+                                       double ship_speed_mps, double displacement_t,
+                                       const PlantFaultValues& faults) const {
+  return NetForce(PropellerAt(shaft_speed_rps, ship_speed_mps, pitch_ratio, displacement_t, faults),
+                  ship_speed_mps, displacement_t, faults);
+}
+
+PropulsionPlant::PitchSearch PropulsionPlant::PitchSearchAt(double shaft_speed_rps,
+                                                          double ship_speed_mps,
+                                                          double displacement_t,
+                                                          const PlantFaultValues& faults) const {
+  // The factors of NetForce(PropellerAt(...)) that do not depend on the pitch, each computed
+  // as there (the same operations in the same order).
+  PitchSearch s;
+  s.propeller_ = propeller_.get();
+  s.shaft_speed_rps_ = shaft_speed_rps;
+  s.advance_speed_mps_ = ship_.AdvanceSpeed(ship_speed_mps, displacement_t);
+  s.thrust_factor_ = faults.thrust_coefficient_factor;
+  s.thrust_share_ = (1.0 - ship_.ThrustDeduction(ship_speed_mps, displacement_t)) * propeller_count();
+  s.resistance_n_ =
+      ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+  return s;
+}
+
+double PropulsionPlant::PitchSearch::NetForce(double pitch_ratio) const {
+  const double thrust_n =
+      propeller_->Evaluate(shaft_speed_rps_, advance_speed_mps_, pitch_ratio).thrust_n *
+      thrust_factor_;
+  return thrust_share_ * thrust_n - resistance_n_;
+}
+
 PropulsionPlant::SteadyPoint PropulsionPlant::Steady(double shaft_speed_rps, double pitch_ratio,
                                                      double ship_speed_mps, double displacement_t,
                                                      const PlantFaultValues& faults) const {
   SteadyPoint s;
   const PropellerForces prop =
       PropellerAt(shaft_speed_rps, ship_speed_mps, pitch_ratio, displacement_t, faults);
-  const double t = ship_.ThrustDeduction(ship_speed_mps, displacement_t);
-  s.net_force_n = (1.0 - t) * propeller_count() * prop.thrust_n -
-                  ship_.Resistance(ship_speed_mps, displacement_t, faults.added_resistance_fraction);
+  s.net_force_n = NetForce(prop, ship_speed_mps, displacement_t, faults);
   // Seed eq. 9 at dn/dt = 0: i Q_eng = Q_prop + Q_f.
   s.engine_torque_nm =
       (prop.torque_nm + shaft_.FrictionTorque(shaft_speed_rps)) / shaft_.parameters().gear_ratio;
