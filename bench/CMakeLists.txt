@@ -10,3 +10,5 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE PROPSENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   propsense_set_warnings(${name})
 endforeach()
+# bench_lm times libtrain's internal damped solver (internal/damped_solve.h) directly.
+target_include_directories(bench_lm PRIVATE ${PROJECT_SOURCE_DIR}/libtrain/src)

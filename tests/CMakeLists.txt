@@ -16,6 +16,8 @@ function(propsense_add_test_dir name dir)
 endfunction()
 
 propsense_add_test_dir(train_tests train propsense::train nlohmann_json::nlohmann_json)
+# libtrain's internal damped solver (damped_solve_test.cc) is tested directly.
+target_include_directories(train_tests PRIVATE ${PROJECT_SOURCE_DIR}/libtrain/src)
 # c_export_test.cc compiles the generated C99 with a C compiler.
 find_program(PROPSENSE_C_COMPILER NAMES cc gcc clang REQUIRED)
 target_compile_definitions(train_tests PRIVATE PROPSENSE_C_COMPILER="${PROPSENSE_C_COMPILER}")

@@ -38,7 +38,7 @@ TrainingSummary MinimizeBayesianRegularization(LeastSquaresFunction& f,
   EpochMonitor monitor(kName, stopping, kBayesianRegularizationMinGradient, 0, hooks);
   const double num_errors = static_cast<double>(m);
   const double num_parameters = static_cast<double>(n);
-  internal::DampedSolver solver(n);
+  internal::DampedSolver solver(n, options.use_lapack);
   Vector jt_r(n), rhs(n), step(n), x_trial(n);
   Matrix jt_j(n, n);
   double sse = 0.0;  // E_D

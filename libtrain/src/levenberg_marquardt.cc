@@ -36,7 +36,7 @@ TrainingSummary MinimizeLevenbergMarquardt(LeastSquaresFunction& f,
   if (m <= 0) return EpochMonitor::Invalid(kName, "f.num_residuals() must be > 0");
   EpochMonitor monitor(kName, stopping, kLevenbergMarquardtMinGradient, 6, hooks);
   const Eigen::Index n = x->size();
-  internal::DampedSolver solver(n);
+  internal::DampedSolver solver(n, options.use_lapack);
   Vector jt_r(n), rhs(n), step(n), x_trial(n);
   Matrix jt_j(n, n);
   double sum_squared = 0.0;

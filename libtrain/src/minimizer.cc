@@ -210,6 +210,7 @@ TrainingSummary Minimize(DifferentiableFunction& f, const MinimizerOptions& opti
   br.mu_increase = options.levenberg_marquardt.mu_increase;
   br.mu_max = options.levenberg_marquardt.mu_max;
   br.release = options.levenberg_marquardt.release;
+  br.use_lapack = options.levenberg_marquardt.use_lapack;
   return MinimizeBayesianRegularization(*least_squares, br, stopping, x, hooks);
 }
 

@@ -191,7 +191,8 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
   const LevenbergMarquardtOptions& lm = m.levenberg_marquardt;
   add("levenberg_marquardt", X(lm.mu) + ";" + X(lm.mu_decrease) + ";" + X(lm.mu_increase) + ";" +
                                  X(lm.mu_max) + ";" + (m.initial_mu ? X(*m.initial_mu) : "default") +
-                                 ";release " + std::to_string(static_cast<int>(lm.release)));
+                                 ";release " + std::to_string(static_cast<int>(lm.release)) +
+                                 (lm.use_lapack ? "" : ";eigen llt"));
   add("lbfgs", std::to_string(m.lbfgs.history));
   const IncrementalOptions& inc = o.incremental_options;
   add("incremental", X(inc.learning_rate) + ";" + X(inc.momentum) + ";" + (inc.shuffle ? "1" : "0"));

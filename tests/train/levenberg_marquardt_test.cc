@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "propsense/train/network.h"
+#include "propsense/train/network_objective.h"
 #include "train/test_functions.h"
 
 namespace propsense::train {
@@ -130,6 +132,51 @@ TEST(LevenbergMarquardt, StopsWhenMuExceedsMuMax) {
   EXPECT_EQ(x, RosenbrockResiduals::Start());
   // mu = 1e-3, 1e-2, ..., 1e10: 14 trials, plus the initial cost.
   EXPECT_EQ(summary.num_cost_evaluations, 15);
+}
+
+// A 3-15-1 network (76 weights, above kLapackMinUnknowns = 64): trainlm with the LAPACK solve
+// (where built with it) and with Eigen's LLT follow the same path: the same epochs and mu
+// sequence (hence cost evaluations), weights within rounding of each other.
+TEST(LevenbergMarquardt, LapackAndEigenSolvesFollowTheSameTrajectory) {
+  NetworkSpec spec;
+  spec.num_inputs = 3;
+  spec.hidden_sizes = {15};
+  spec.num_outputs = 1;
+  const Eigen::Index rows = 300;
+  Matrix inputs(3, rows), targets(1, rows);
+  for (Eigen::Index s = 0; s < rows; ++s) {
+    const double t = static_cast<double>(s) / static_cast<double>(rows);
+    inputs.col(s) << std::sin(7.0 * t), std::cos(3.0 * t), 2.0 * t - 1.0;
+    // A smooth map plus a deterministic rough part the net cannot fit (the cost stays away
+    // from zero, where its relative rounding would grow).
+    targets(0, s) = std::sin(inputs(0, s) + 0.5 * inputs(1, s)) * inputs(2, s) +
+                    0.05 * std::sin(1000.0 * t * t);
+  }
+  Vector x0;
+  InitializeParameters(spec, InitializationOptions{}, &x0);
+  ASSERT_EQ(x0.size(), 76);
+  StoppingCriteria stopping;
+  stopping.max_epochs = 8;
+  stopping.max_fail = 0;
+  stopping.min_gradient = 0.0;
+  Vector x[2] = {x0, x0};
+  TrainingSummary summary[2];
+  for (int k = 0; k < 2; ++k) {
+    NetworkObjective f(spec, inputs, targets);
+    LevenbergMarquardtOptions options;
+    options.use_lapack = k == 1;
+    summary[k] = MinimizeLevenbergMarquardt(f, options, stopping, &x[k]);
+    ASSERT_TRUE(summary[k].usable()) << summary[k].BriefReport();
+  }
+  EXPECT_EQ(summary[1].epochs, 8);
+  EXPECT_EQ(summary[1].epochs, summary[0].epochs);
+  EXPECT_EQ(summary[1].num_cost_evaluations, summary[0].num_cost_evaluations);
+  EXPECT_LT(summary[1].final_cost, summary[1].initial_cost);
+  // Eight steps, each solved to about 1e-15 relative (damped_solve_test), the rounding
+  // differences carried through the net's nonlinearity: 3e-13 (weights) and 5e-15 (cost)
+  // measured; a wrong solve on either path would differ at O(1).
+  EXPECT_LE((x[1] - x[0]).norm() / x[0].norm(), 1e-11);
+  EXPECT_NEAR(summary[1].final_cost, summary[0].final_cost, 1e-13 * summary[0].final_cost);
 }
 
 TEST(LevenbergMarquardtOptions, BadValuesNameTheField) {

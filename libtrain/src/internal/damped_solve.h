@@ -1,53 +1,66 @@
 #pragma once
 // Solves the damped normal equations (A + d I) x = -b of Levenberg–Marquardt steps by Cholesky,
 // falling back to LDL^T when the Cholesky factorisation fails. The workspace is sized once.
-#include <limits>
-
+//
+// Two factorisations: Eigen's LLT (every build; bit-identical to the solver before LAPACK was
+// used), and LAPACK's dpotrf/dpotrs from the OpenBLAS libtrain is built with (PROPSENSE_BLAS),
+// about 3.5x faster at 901 unknowns on one core, with different rounding. The LAPACK one is
+// taken only where it pays, from kLapackMinUnknowns up (bench_lm --solve-sizes measures the
+// crossover), so small networks keep Eigen's bits. Both fall back to Eigen's LDL^T.
 #include <Eigen/Cholesky>
 
 #include "propsense/train/objective.h"
 
 namespace propsense::train::internal {
 
+enum class DampedFactorisation { kEigenLlt, kLapackPotrf };
+
+// Systems with fewer unknowns stay on Eigen's LLT. Measured (bench_lm --solve-sizes, one core of
+// the AMD EPYC, OpenBLAS 0.3.21 "Zen" kernels against this build's SSE2 Eigen): dpotrf + dpotrs
+// overtakes LLT at about 16-21 unknowns, is 1.5x faster at 41, 1.6x at 61, 2x at 121 and 3.6x
+// at 901 (the trace 2.4x at 41, 10x at 901). The threshold sits above the speed crossover so
+// the 41-weight 2-10-1 nets (the study's, the command's default on two inputs) and other nets
+// below 64 weights keep the bits of builds without LAPACK, where the solve is also a few
+// microseconds.
+inline constexpr Eigen::Index kLapackMinUnknowns = 64;
+
+// Whether libtrain was built with a LAPACK (PROPSENSE_BLAS and OpenBLAS found).
+bool DampedSolverHasLapack();
+
+// The factorisation DampedSolver(n, use_lapack) uses: kLapackPotrf when use_lapack, built with
+// LAPACK and n >= kLapackMinUnknowns; kEigenLlt otherwise.
+DampedFactorisation ChooseDampedFactorisation(Eigen::Index n, bool use_lapack);
+
 class DampedSolver {
  public:
-  explicit DampedSolver(Eigen::Index n) : matrix_(n, n), llt_(n), ldlt_(n) {}
+  explicit DampedSolver(Eigen::Index n, bool use_lapack = true)
+      : DampedSolver(n, ChooseDampedFactorisation(n, use_lapack)) {}
+  // Exactly this factorisation (kLapackPotrf without LAPACK in the build: kEigenLlt).
+  DampedSolver(Eigen::Index n, DampedFactorisation factorisation);
 
   // *step = -(a + damping I)^{-1} b, a scaled by a_scale. false when the system is singular or
-  // the step is not finite.
+  // the step is not finite. Reads the lower triangle of a only on the LAPACK path, all of it on
+  // Eigen's (where the copy is what LLT factors).
   bool Solve(const Eigen::Ref<const Matrix>& a, double a_scale, double damping,
-             const Eigen::Ref<const Vector>& b, Vector* step) {
-    matrix_ = a_scale * a;
-    matrix_.diagonal().array() += damping;
-    llt_.compute(matrix_);
-    if (llt_.info() == Eigen::Success) {
-      *step = -llt_.solve(b);
-    } else {
-      ldlt_.compute(matrix_);
-      if (ldlt_.info() != Eigen::Success) return false;
-      *step = -ldlt_.solve(b);
-    }
-    return step->allFinite();
-  }
+             const Eigen::Ref<const Vector>& b, Vector* step);
 
   // tr((a_scale a + damping I)^{-1}); NaN when singular.
-  double TraceOfDampedInverse(const Eigen::Ref<const Matrix>& a, double a_scale,
-                              double damping) {
-    matrix_ = a_scale * a;
-    matrix_.diagonal().array() += damping;
-    const Eigen::Index n = matrix_.rows();
-    const Matrix identity = Matrix::Identity(n, n);
-    llt_.compute(matrix_);
-    if (llt_.info() == Eigen::Success) return Matrix(llt_.solve(identity)).trace();
-    ldlt_.compute(matrix_);
-    if (ldlt_.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
-    return Matrix(ldlt_.solve(identity)).trace();
-  }
+  double TraceOfDampedInverse(const Eigen::Ref<const Matrix>& a, double a_scale, double damping);
+
+  DampedFactorisation factorisation() const { return factorisation_; }
+  // Whether the last Solve / TraceOfDampedInverse fell back to LDL^T (Cholesky failed: the
+  // damped matrix is not numerically positive definite).
+  bool last_used_ldlt() const { return last_used_ldlt_; }
 
  private:
+  // matrix_'s lower triangle := a_scale a + damping I (the LAPACK path's copy: half of a).
+  void CopyDampedLower(const Eigen::Ref<const Matrix>& a, double a_scale, double damping);
+
+  DampedFactorisation factorisation_;
   Matrix matrix_;
   Eigen::LLT<Matrix> llt_;
   Eigen::LDLT<Matrix> ldlt_;
+  bool last_used_ldlt_ = false;
 };
 
 }  // namespace propsense::train::internal

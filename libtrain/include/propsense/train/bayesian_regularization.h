@@ -17,6 +17,9 @@ struct BayesianRegularizationOptions {
   double mu_max = 1.0e10;
   // kR2012b: gamma from the J^T J of the new point, unclamped; kLegacy: from the epoch's start.
   LevenbergMarquardtRelease release = LevenbergMarquardtRelease::kR2012b;
+  // The damped solve and the trace of its inverse through LAPACK as trainlm's (see
+  // LevenbergMarquardtOptions::use_lapack).
+  bool use_lapack = true;
   bool IsValid(std::string* error) const;
 };
 

@@ -20,6 +20,11 @@ struct LevenbergMarquardtOptions {  // trainlm (trainbr uses mu = 0.005)
   double mu_increase = 10.0;
   double mu_max = 1.0e10;
   LevenbergMarquardtRelease release = LevenbergMarquardtRelease::kR2012b;
+  // The damped Cholesky through LAPACK's dpotrf/dpotrs where libtrain is built with a BLAS
+  // (PROPSENSE_BLAS) and the network has at least 64 weights (below, the solve takes microseconds
+  // either way and Eigen's LLT keeps the bits of builds without LAPACK); false = Eigen's LLT always. Either falls back to
+  // LDL^T when the damped matrix is not positive definite.
+  bool use_lapack = true;
   bool IsValid(std::string* error) const;
 };
 
