@@ -338,15 +338,9 @@ int main(int argc, char** argv) {
   }
   // "-" for a variant not measured; a ratio against it is "-" too.
   const auto cell = [](double value, const char* format) {
-    static char buffer[4][32];
-    static int next_buffer = 0;
-    char* out = buffer[next_buffer++ % 4];
-    if (value > 0.0 && value < 1e299) {
-      std::snprintf(out, 32, format, value);
-    } else {
-      std::snprintf(out, 32, "%s", "-");
-    }
-    return out;
+    char out[32] = "-";
+    if (value > 0.0 && value < 1e299) std::snprintf(out, sizeof out, format, value);
+    return std::string(out);
   };
   const auto ratio = [](double base, double value) {
     return value > 0.0 && value < 1e299 ? base / value : -1.0;
@@ -375,12 +369,12 @@ int main(int argc, char** argv) {
         }
         const double p = static_cast<double>(x.size());
         std::printf("%-8s %8ld %5.0f %10s %10s %10s %10s %8s %8s %8s\n", net.c_str(),
-                    static_cast<long>(rows), p, cell(times[kEigen], "%.4g"),
-                    cell(times[1], "%.4g"), cell(times[kBlas], "%.4g"),
-                    cell(times[kBlas2t], "%.4g"),
-                    cell(p * p * static_cast<double>(rows) / times[1] * 1e-9, "%.1f"),
-                    cell(ratio(times[kEigen], times[kBlas]), "%.2f"),
-                    cell(ratio(times[kEigen], times[kBlas2t]), "%.2f"));
+                    static_cast<long>(rows), p, cell(times[kEigen], "%.4g").c_str(),
+                    cell(times[1], "%.4g").c_str(), cell(times[kBlas], "%.4g").c_str(),
+                    cell(times[kBlas2t], "%.4g").c_str(),
+                    cell(p * p * static_cast<double>(rows) / times[1] * 1e-9, "%.1f").c_str(),
+                    cell(ratio(times[kEigen], times[kBlas]), "%.2f").c_str(),
+                    cell(ratio(times[kEigen], times[kBlas2t]), "%.2f").c_str());
         std::printf("RESULT kind=normal_equations net=%s rows=%ld eigen_s=%.6g dsyrk_s=%.6g "
                     "blas_s=%.6g blas2t_s=%.6g trace_rel_diff=%.3g\n",
                     net.c_str(), static_cast<long>(rows), times[kEigen], times[1], times[kBlas],
@@ -449,9 +443,11 @@ int main(int argc, char** argv) {
           const bool one_thread = kVariants[v].threads == 1;
           std::printf("%-8s %8ld %-10s %10.4g %10.4g %8.2f %10s %10s %8s %7.1f\n", net.c_str(),
                       static_cast<long>(rows), kVariants[v].name, t.wall, t.EpochWall(),
-                      e.EpochWall() / t.EpochWall(), cell(one_thread ? t.cpu : -1.0, "%.4g"),
-                      cell(one_thread ? t.EpochCpu() : -1.0, "%.4g"),
-                      cell(one_thread ? ratio(e.EpochCpu(), t.EpochCpu()) : -1.0, "%.2f"),
+                      e.EpochWall() / t.EpochWall(),
+                      cell(one_thread ? t.cpu : -1.0, "%.4g").c_str(),
+                      cell(one_thread ? t.EpochCpu() : -1.0, "%.4g").c_str(),
+                      cell(one_thread ? ratio(e.EpochCpu(), t.EpochCpu()) : -1.0, "%.2f")
+                          .c_str(),
                       t.solves);
           std::printf("RESULT kind=lm_epoch net=%s rows=%ld variant=%s epochs=%d "
                       "wall_with_start_s=%.6g wall_epoch_s=%.6g cpu_with_start_s=%.6g "
