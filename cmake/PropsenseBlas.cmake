@@ -1,9 +1,10 @@
 # PROPSENSE_BLAS: the network objective's normal equations (J^T J, J^T e) through OpenBLAS's
-# dsyrk / dgemv (Debian: libopenblas-dev; DYNAMIC_ARCH, so the binary stays portable and the
-# kernels are chosen for the CPU at run time). ON by default when OpenBLAS is found; OFF (or not
+# dsyrk / dgemv, and trainlm/trainbr's damped Cholesky through the LAPACK in the same library
+# (dpotrf / dpotrs / dtrtri; Debian: libopenblas-dev; DYNAMIC_ARCH, so the binary stays portable
+# and the kernels are chosen for the CPU at run time). ON by default when OpenBLAS is found; OFF (or not
 # found) keeps the Eigen path. propsense_use_blas(<target>) links it privately and defines
 # PROPSENSE_HAVE_BLAS for that target only (cblas.h never reaches a public header).
-option(PROPSENSE_BLAS "Normal equations through OpenBLAS (dsyrk/dgemv) when it is found" ON)
+option(PROPSENSE_BLAS "Normal equations (dsyrk/dgemv) and LM damped solves (dpotrf) through OpenBLAS when it is found" ON)
 set(PROPSENSE_HAVE_BLAS OFF)
 if(PROPSENSE_BLAS)
   find_package(OpenBLAS CONFIG QUIET)

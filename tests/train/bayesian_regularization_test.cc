@@ -70,6 +70,69 @@ TEST(BayesianRegularization, ConvergesToTheMacKayFixedPointOfALinearModel) {
   EXPECT_EQ(summary.record.front().effective_parameters, 4.0);  // starts from gamma = N
 }
 
+// y = A x + noise with 80 Gaussian columns on 100 rows, half of the true coefficients zero, noisy
+// enough that the evidence shrinks many directions (gamma well inside (0, 80)): 80
+// unknowns, so trainbr's damped solve and trace go through LAPACK where it is built in
+// (internal/damped_solve.h: from 64) and through Eigen's LLT with use_lapack = false.
+class WideLinearModel : public testing::ResidualFunction {
+ public:
+  static constexpr int kColumns = 80, kRows = 100;
+  WideLinearModel() : ResidualFunction(kColumns, kRows), a_(kRows, kColumns), y_(kRows) {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> normal;
+    for (int c = 0; c < kColumns; ++c) {
+      for (int r = 0; r < kRows; ++r) a_(r, c) = normal(rng);
+    }
+    Vector truth = Vector::Zero(kColumns);
+    for (int c = 0; c < kColumns; c += 2) truth[c] = 0.3 * normal(rng);
+    for (int r = 0; r < kRows; ++r) y_[r] = a_.row(r).dot(truth) + 2.0 * normal(rng);
+  }
+  void Residuals(const Eigen::Ref<const Vector>& x, Vector* r, Matrix* j) const override {
+    *r = a_ * x - y_;
+    if (j) *j = a_;
+  }
+  const Matrix& a() const { return a_; }
+  const Vector& y() const { return y_; }
+
+ private:
+  Matrix a_;
+  Vector y_;
+};
+
+TEST(BayesianRegularization, ReachesTheMacKayFixedPointOfAWideLinearModelByEitherSolver) {
+  WideLinearModel f;
+  const int n = WideLinearModel::kColumns;
+  const double m = WideLinearModel::kRows;
+  // The independent fixed point as above (explicit inverse by Eigen's LU).
+  const Matrix ata = f.a().transpose() * f.a();
+  const Vector aty = f.a().transpose() * f.y();
+  double alpha = 0.01, beta = 1.0, gamma = 0.0;
+  Vector x_mp(n);
+  for (int k = 0; k < 500; ++k) {
+    const Matrix h = beta * ata + alpha * Matrix::Identity(n, n);
+    const Matrix h_inverse = h.inverse();
+    x_mp = h_inverse * (beta * aty);
+    gamma = n - alpha * h_inverse.trace();
+    alpha = gamma / (2.0 * x_mp.squaredNorm());
+    beta = (m - gamma) / (2.0 * (f.a() * x_mp - f.y()).squaredNorm());
+  }
+  ASSERT_GT(gamma, 30.0);  // the zero coefficients are shrunk: gamma well inside (0, n)
+  ASSERT_LT(gamma, 75.0);
+  for (const bool use_lapack : {false, true}) {
+    SCOPED_TRACE(use_lapack);
+    Vector x = Vector::Zero(n);
+    x[0] = 0.1;
+    StoppingCriteria stopping;
+    stopping.max_epochs = 500;
+    BayesianRegularizationOptions options;
+    options.use_lapack = use_lapack;
+    const TrainingSummary summary = MinimizeBayesianRegularization(f, options, stopping, &x);
+    EXPECT_TRUE(summary.usable()) << summary.BriefReport();
+    EXPECT_NEAR(summary.effective_parameters, gamma, 1e-3);
+    EXPECT_LT((x - x_mp).norm(), 1e-4);
+  }
+}
+
 TEST(BayesianRegularization, FitsTheExponentialRegressionWithNearlyAllParametersEffective) {
   testing::ExponentialRegression f;
   Vector x = testing::ExponentialRegression::Start();
