@@ -4,8 +4,8 @@
 //
 // Two factorisations: Eigen's LLT (every build; bit-identical to the solver before LAPACK was
 // used), and LAPACK's dpotrf/dpotrs from the OpenBLAS libtrain is built with (PROPSENSE_BLAS),
-// about 3.5x faster at 901 unknowns on one core, with different rounding. The LAPACK one is
-// taken only where it pays, from kLapackMinUnknowns up (bench_lm --solve-sizes measures the
+// 2.5-3.5x faster at 901 unknowns on one core (by the machine's load), with other rounding. The
+// LAPACK one is taken from kLapackMinUnknowns up (bench_lm --solve-sizes measures the
 // crossover), so small networks keep Eigen's bits. Both fall back to Eigen's LDL^T.
 #include <Eigen/Cholesky>
 
@@ -17,9 +17,9 @@ enum class DampedFactorisation { kEigenLlt, kLapackPotrf };
 
 // Systems with fewer unknowns stay on Eigen's LLT. Measured (bench_lm --solve-sizes, one core of
 // the AMD EPYC, OpenBLAS 0.3.21 "Zen" kernels against this build's SSE2 Eigen): dpotrf + dpotrs
-// overtakes LLT at about 16-21 unknowns, is 1.5x faster at 41, 1.6x at 61, 2x at 121 and 3.6x
-// at 901 (the trace 2.4x at 41, 10x at 901). The threshold sits above the speed crossover so
-// the 41-weight 2-10-1 nets (the study's, the command's default on two inputs) and other nets
+// overtakes LLT at about 16-21 unknowns, is 1.4-1.5x faster at 41, 1.5-1.6x at 61, 2x at 121
+// and 2.5-3.6x at 901 (the trace 2.4x at 41, 8-10x at 901). The threshold sits above the speed crossover so
+// the 41-weight 2-10-1 nets (the study's size, the command's default on two inputs) and nets
 // below 64 weights keep the bits of builds without LAPACK, where the solve is also a few
 // microseconds.
 inline constexpr Eigen::Index kLapackMinUnknowns = 64;
