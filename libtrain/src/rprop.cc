@@ -20,6 +20,7 @@ RpropOptions RpropOptions::Proben1Linear() {
   options.delta_min = 0.0;
   options.delta_initial_random_low = 0.005;
   options.delta_initial_random_high = 0.02;
+  options.previous_gradient_starts_as_gradient = false;  // Riedmiller & Braun's first step
   return options;
 }
 
@@ -93,8 +94,11 @@ TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& opt
   } else {
     running = internal::StartAt(f, *x, monitor, &cost, &gradient, values);
     // MATLAB R2012b trainrp starts with gX_old = gX, so every update value is already
-    // increased once before the first step; iRPROP- (Igel & Huesken 2000) starts from 0.
-    if (options.variant == RpropVariant::kMatlab) previous_gradient = gradient;
+    // increased once before the first step; Riedmiller & Braun (1993) and iRPROP- (Igel &
+    // Huesken 2000) start from 0.
+    if (options.variant == RpropVariant::kMatlab && options.previous_gradient_starts_as_gradient) {
+      previous_gradient = gradient;
+    }
   }
   monitor.SetStateWriter([&](TrainerState* state) {
     state->scalars["cost"] = cost;

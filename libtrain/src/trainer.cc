@@ -186,7 +186,8 @@ Fingerprint TrainingFingerprint(const TrainOptions& o, const std::string& data_h
   add("rprop", std::to_string(static_cast<int>(rp.variant)) + ";" + X(rp.delta_increase) + ";" +
                    X(rp.delta_decrease) + ";" + X(rp.delta_initial) + ";" + X(rp.delta_max) + ";" +
                    X(rp.delta_min) + ";" + X(rp.delta_initial_random_low) + ";" +
-                   X(rp.delta_initial_random_high));
+                   X(rp.delta_initial_random_high) +
+                   (rp.previous_gradient_starts_as_gradient ? "" : ";g_prev 0"));
   add("scg", X(m.scg.sigma) + ";" + X(m.scg.lambda) + ";" + X(m.scg.mu));
   const LevenbergMarquardtOptions& lm = m.levenberg_marquardt;
   add("levenberg_marquardt", X(lm.mu) + ";" + X(lm.mu_decrease) + ";" + X(lm.mu_increase) + ";" +

@@ -40,6 +40,17 @@ TEST(Rprop, MatlabVariantGrowsKeptSignsAndShrinksFlippedOnes) {
   EXPECT_NEAR(x2[1], 0.084 - 0.042, 1e-15);
 }
 
+// Riedmiller & Braun (1993) start from g_prev = 0: the first step is Delta0 itself, and the
+// second grows or shrinks it once.
+TEST(Rprop, RiedmillerFirstStepIsDeltaZero) {
+  RpropOptions options;
+  options.previous_gradient_starts_as_gradient = false;
+  EXPECT_EQ(RunEpochs(options, 1), (Vector{{0.07, 0.07}}));
+  const Vector x2 = RunEpochs(options, 2);
+  EXPECT_NEAR(x2[0], 0.07 + 0.084, 1e-15);
+  EXPECT_NEAR(x2[1], 0.07 - 0.035, 1e-15);
+}
+
 TEST(Rprop, IRpropMinusSkipsAWeightWhoseGradientFlipped) {
   RpropOptions options;
   options.variant = RpropVariant::kIRpropMinus;
@@ -62,6 +73,9 @@ TEST(Rprop, Proben1PresetsMatchPrecheltAndDrawDeltaZeroReproducibly) {
   EXPECT_EQ(mlp.delta_min, 0.0);
   EXPECT_TRUE(linear.IsValid(nullptr));
   EXPECT_TRUE(mlp.IsValid(nullptr));
+  // Prechelt's RPROP is Riedmiller & Braun's: the first step is the drawn Delta0.
+  EXPECT_FALSE(linear.previous_gradient_starts_as_gradient);
+  EXPECT_FALSE(mlp.previous_gradient_starts_as_gradient);
   const Vector first = RunEpochs(mlp, 1);
   for (Eigen::Index i = 0; i < 2; ++i) {
     EXPECT_GE(std::abs(first[i]), 0.05);

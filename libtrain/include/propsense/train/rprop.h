@@ -28,6 +28,10 @@ struct RpropOptions {             // trainrp defaults
   double delta_initial_random_low = 0.0;
   double delta_initial_random_high = 0.0;
   unsigned seed = 1;              // for the random Delta0 draw (std::mt19937_64)
+  // kMatlab: R2012b trainrp starts with g_prev = g, so every Delta grows once before the first
+  // step; false: Riedmiller & Braun's (1993) g_prev = 0, the first step is Delta0 itself (the
+  // Proben1 presets: Prechelt's RPROP is theirs). iRPROP- always starts from 0.
+  bool previous_gradient_starts_as_gradient = true;
   static RpropOptions Proben1Linear();  // eta+ 1.2, eta- 0.5, Delta0 in [0.005, 0.02], max 50, min 0
   static RpropOptions Proben1Mlp();     // eta+ 1.1, eta- 0.5, Delta0 in [0.05, 0.2], max 50, min 0
   bool IsValid(std::string* error) const;
@@ -36,7 +40,8 @@ struct RpropOptions {             // trainrp defaults
 inline constexpr double kRpropMinGradient = 1e-5;  // trainrp min_grad
 
 // One gradient evaluation per epoch; the record's step is the largest Delta. trainrp starts with
-// g_prev = g (MATLAB R2012b), so every Delta grows once before the first step; iRPROP- from 0.
+// g_prev = g (MATLAB R2012b; previous_gradient_starts_as_gradient), so every Delta grows once
+// before the first step; iRPROP- and the Proben1 presets from 0.
 TrainingSummary MinimizeRprop(DifferentiableFunction& f, const RpropOptions& options,
                               const StoppingCriteria& stopping, Vector* x,
                               const TrainingHooks& hooks = {});
