@@ -4,34 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "internal/evaluate.h"
 #include "internal/first_step.h"
+#include "internal/matlab_rank.h"
 #include "propsense/train/epoch_monitor.h"
 
 namespace propsense::train {
-namespace internal {
-namespace {
-
-// rank(H) with MATLAB's default tolerance max(size(H)) eps(max singular value). H is symmetric
-// (symmetric rank-two updates of I), so its singular values are |eigenvalues|: a symmetric
-// eigensolver, not Eigen's BDCSVD, whose template instances the linker would share with Ceres's
-// own (compiled with other flags; under ASan that pairing freed memory it had not allocated).
-Eigen::Index MatlabRank(const Matrix& h) {
-  if (h.size() == 0) return 0;
-  const Vector singular =
-      Eigen::SelfAdjointEigenSolver<Matrix>(h, Eigen::EigenvaluesOnly).eigenvalues().cwiseAbs();
-  const double largest = singular.maxCoeff();
-  const double tolerance = static_cast<double>(std::max(h.rows(), h.cols())) *
-                           (std::nextafter(largest, std::numeric_limits<double>::infinity()) -
-                            largest);
-  return (singular.array() > tolerance).count();
-}
-
-}  // namespace
-}  // namespace internal
 
 TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_search,
                              const LineSearchOptions& line_search_options,
@@ -98,7 +78,7 @@ TrainingSummary MinimizeBfgs(DifferentiableFunction& f, LineSearchType line_sear
       const double den2 = gradient_change.dot(step);
       if (den1 != 0.0) hessian.noalias() += previous_gradient * previous_gradient.transpose() / den1;
       if (den2 != 0.0) hessian.noalias() += gradient_change * gradient_change.transpose() / den2;
-      if (hessian.hasNaN() || internal::MatlabRank(hessian) != n) hessian = hessian_before;
+      if (hessian.hasNaN() || !internal::MatlabFullRank(hessian)) hessian = hessian_before;
       direction = -hessian.partialPivLu().solve(gradient);
       if (!(gradient.dot(direction) <= 0.0)) {  // MATLAB: g . d > 0 resets to I and -g
         hessian.setIdentity();
